@@ -138,6 +138,19 @@ class _SigInt:
         self.ended = result
 
 
+@pytest.fixture
+def interactive_sigint():
+    """The KeyboardInterrupt handler an interactive run has.
+
+    A shell starts background jobs with SIGINT ignored, and Python then installs no
+    handler: Ctrl-C would not reach the loop as it does in a terminal.
+    """
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
+@pytest.mark.usefixtures("interactive_sigint")
 def test_ctrl_c_keeps_what_was_computed(tmp_path):
     rec = _SigInt(300)
     result = run_ensemble([_small(300.0), _small(250.0)], out_dirs=[tmp_path / "a", None],

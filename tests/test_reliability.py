@@ -30,6 +30,11 @@ SMALL_POMBO = ["--set", "catenary.spans=5", "--set", "run.length_m=120", "--set"
                "run.start_m=60", "--set", "analysis.skip_m=30"]
 
 
+def _terminal_sigint() -> None:
+    """Ctrl-C as in a terminal for the child (a background shell job ignores SIGINT)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _entry_point() -> list[str]:
     exe = Path(sys.executable).with_name("pancat")
     return [str(exe)] if exe.is_file() else [sys.executable, "-m", "pancat.cli"]
@@ -156,7 +161,8 @@ def test_sigint_keeps_partial_results_and_exits_130(tmp_path):
     (out / "timeseries.csv").write_text("old")
     proc = subprocess.Popen([*_entry_point(), "run", "en50318_300", "--out", str(out),
                              "--quiet", "--set", "run.dt_s=5e-4"], env=_env(), cwd=tmp_path,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=_terminal_sigint)
     deadline = time.monotonic() + 120.0
     building = tmp_path / f".run.pancat-build-{proc.pid}"
     while time.monotonic() < deadline and not building.is_dir():

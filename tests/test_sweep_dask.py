@@ -40,6 +40,11 @@ _INTERRUPTED = """
 """
 
 
+def _terminal_sigint() -> None:
+    """Ctrl-C as in a terminal for the child (a background shell job ignores SIGINT)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _snapshot(folder: Path) -> dict[str, bytes]:
     return {p.name: p.read_bytes() for p in sorted((folder / "cases").glob("*.json"))}
 
@@ -50,7 +55,8 @@ def _interrupt_after_first_records(sweep: Path, out: Path, tmp: Path) -> int:
     script.write_text(textwrap.dedent(_INTERRUPTED.format(sweep=str(sweep), out=str(out))))
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     proc = subprocess.Popen([sys.executable, str(script)], cwd=ROOT, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            preexec_fn=_terminal_sigint)
     deadline = time.monotonic() + 90.0
     while time.monotonic() < deadline and len(list((out / "cases").glob("v200-*.json"))) < 2:
         assert proc.poll() is None, proc.stdout.read().decode()
