@@ -251,6 +251,9 @@ def prepare_run(scenario, model=None, wind_field=None) -> PreparedRun:
     if model is None:
         model = build_catenary(scenario, planes)
     _check_model(model, planes)
+    if getattr(model, "lengths", None) is not None:
+        raise ValueError("prepare_run builds a one-wire CoSimulation; a line of several "
+                         "tension lengths runs with run_scenario / run_ensemble")
     parts = _member_parts(scenario, model, wind_field)
     run = scenario.run
     cat = CatenaryIntegrator(model, dt=run.dt_s, static=parts.start.state)
@@ -348,9 +351,10 @@ def run_ensemble(scenarios: Sequence, out_dirs: Sequence | None = None,
                       p.n_steps, p.hooks, p.start.state, surface_offset=o)
                for p, o in zip(parts, offsets, strict=True)]
     interval = record_interval(dt)
-    loop = EnsembleLoop(cat, members, interval, wind=wind)
+    loop = _loop_class(model)(cat, members, interval, wind=wind)
     store = loop.start_recording()
-    metas = [_meta(p, model, cat.steady_arm_x) for p in parts]
+    arm_x = cat.steady_arm_x if not hasattr(model, "world_x") else model.world_x(cat.steady_arm_x)
+    metas = [_meta(p, model, arm_x) for p in parts]
     # fresh folders, started before any recorder writes into them (e.g. a .rrd)
     builds = [None if d is None else RunFolderBuild(d) for d in out_dirs]
     folders = [None if b is None else b.start() for b in builds]
@@ -382,6 +386,9 @@ def run_ensemble(scenarios: Sequence, out_dirs: Sequence | None = None,
         for r in recs:
             r.on_end(end)
         series = store.series(k, meta.pantographs)
+        if hasattr(loop, "wire_series"):  # a line of tension lengths: per-wire channels
+            for ps, cols in zip(series.pantographs, loop.wire_series(k), strict=True):
+                ps.extra.update(cols)
         support = store.support_uplift(k)
         summary = summarize_run(series, meta, end, support, interval)
         out_dir = out_dirs[k]
@@ -394,6 +401,15 @@ def run_ensemble(scenarios: Sequence, out_dirs: Sequence | None = None,
         results.append(RunResult(summary, series, outcome.status, outcome,
                                  None if out_dir is None else Path(out_dir), support))
     return results
+
+
+def _loop_class(model):
+    """`EnsembleLoop`, or `OverlapLoop` on a line of several tension lengths."""
+    if getattr(model, "lengths", None) is None:
+        return EnsembleLoop
+    from pancat.coupling.overlap_loop import OverlapLoop
+
+    return OverlapLoop
 
 
 def _member_offsets(offsets, n: int) -> list:

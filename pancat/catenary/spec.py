@@ -2,9 +2,11 @@
 
 A file has the tables ``[spans]``, ``[geometry]``, ``[contact_wire]``, ``[messenger_wire]``,
 ``[droppers]``, ``[steady_arm]``, ``[supports]``, ``[damping]`` and ``[mesh]`` plus the
-top-level keys ``name`` and ``description``; the shipped files in ``pancat/data/catenaries``
-comment every key. Unknown, missing or mistyped keys and out-of-range values fail at load
-with an `InputError` naming the file, the dotted field and the reason.
+top-level keys ``name`` and ``description`` (optional: ``[imperfections]``, and
+``[tension_lengths]`` for a line of several tension lengths with overlaps); the shipped
+files in ``pancat/data/catenaries`` comment every key. Unknown, missing or mistyped keys
+and out-of-range values fail at load with an `InputError` naming the file, the dotted
+field and the reason.
 
 Public API:
     load_catenary(name_or_path, n_spans=None) -> CatenarySpec
@@ -136,6 +138,51 @@ class Mesh:
 
 
 @dataclass(frozen=True)
+class TensionLengths:
+    """A line of several tension lengths joined by overlaps (`pancat.catenary.overlap`).
+
+    Supports stand every ``spans.length_m`` along the whole line (``spans.count`` spans).
+    Tension length j has ``spans[j]`` spans, its first and last support being its
+    anchors (the wires pinned there, tension constant: balance weights); consecutive
+    lengths share ``overlap_spans`` spans. In an overlap the two contact wires run
+    ``lateral_distance_m`` apart (the earlier length on the left, +y), and the wire going
+    out of running rises towards its anchor: ``rise_m[i]`` is its height above the
+    running height at the i-th overlap support counted from its anchor (the incoming
+    length mirrors it). Both wires are at running height where both rises are 0.
+    """
+
+    spans: list[int] = field(metadata=checks(nonempty, positive))
+    overlap_spans: int = field(metadata=checks(positive))
+    lateral_distance_m: float = field(metadata=checks(in_range(0.0, 1.2, hi_open=True),
+                                                      positive))
+    rise_m: list[float] = field(metadata=checks(nonempty, nonnegative))
+
+    def cross_check(self) -> list[tuple[str, str]]:
+        n_o, r = self.overlap_spans, self.rise_m
+        if len(r) != n_o + 1:
+            return [("rise_m", f"needs overlap_spans + 1 = {n_o + 1} values (one per overlap "
+                     f"support, from the anchor inwards), got {len(r)}")]
+        out = []
+        if len(self.spans) > 1 and not any(
+                r[i] == 0.0 and r[n_o - i] == 0.0 and r[i + 1] == 0.0 and r[n_o - i - 1] == 0.0
+                for i in range(n_o)):
+            out.append(("rise_m", f"the two contact wires never reach equal height in the "
+                        f"overlap: {r} leaves no span where both wires' rise is 0 (the "
+                        f"outgoing wire has rise_m reversed)"))
+        for j, n in enumerate(self.spans):
+            need = n_o * ((j > 0) + (j < len(self.spans) - 1)) + 1
+            if len(self.spans) > 1 and n < need:
+                out.append(("spans", f"tension length {j} has {n} spans; with its overlaps "
+                            f"of {n_o} spans it needs at least {need}"))
+        return out
+
+    @property
+    def total_spans(self) -> int:
+        """Spans of the whole line [-]."""
+        return sum(self.spans) - (len(self.spans) - 1) * self.overlap_spans
+
+
+@dataclass(frozen=True)
 class CatenarySpec:
     """A complete catenary description (see the module docstring)."""
 
@@ -151,6 +198,7 @@ class CatenarySpec:
     damping: Damping
     mesh: Mesh
     imperfections: ImperfectionSection | None = None  # the built line's (optional)
+    tension_lengths: TensionLengths | None = None  # several lengths with overlaps (optional)
 
     def cross_check(self) -> list[tuple[str, str]]:
         g, span = self.geometry, self.spans.length_m
@@ -166,6 +214,15 @@ class CatenarySpec:
             out.append(("geometry.presag_m", "pre-sag must be smaller than the encumbrance"))
         if self.mesh.element_size_m > span / 2:
             out.append(("mesh.element_size_m", "must be at most half a span"))
+        tl = self.tension_lengths
+        if tl is not None and len(tl.rise_m) == tl.overlap_spans + 1:
+            if tl.total_spans != self.spans.count:
+                out.append(("tension_lengths.spans", f"lengths of {tl.spans} spans with "
+                            f"overlaps of {tl.overlap_spans} make {tl.total_spans} spans, "
+                            f"but spans.count is {self.spans.count}"))
+            if len(tl.spans) > 1 and self.supports.line_ends != "pinned":
+                out.append(("supports.line_ends", "tension lengths end at their anchors: "
+                            "line_ends must be \"pinned\""))
         return out
 
 

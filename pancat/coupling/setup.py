@@ -46,6 +46,10 @@ def build_catenary(scenario, planes: str):
         spec = load_catenary(sec.name)
     except InputError as exc:
         raise InputError(source, "catenary.name", str(exc)) from None
+    if spec.tension_lengths is not None and len(spec.tension_lengths.spans) > 1:
+        from pancat.coupling.overlap_setup import build_overlap_catenary
+
+        return build_overlap_catenary(scenario, spec, planes)
     if sec.spans is not None:
         spec = dataclasses.replace(spec, spans=dataclasses.replace(spec.spans, count=sec.spans))
     try:
@@ -151,6 +155,9 @@ def check_run(scenario, model, pans: list[CoupledPantograph]) -> int:
     if not (math.isfinite(run.speed_kmh) and run.speed_kmh > 0):
         raise InputError(src, "run.speed_kmh", f"must be > 0, got {run.speed_kmh}")
     x0, x1 = float(model.geometry.support_x[0]), model.geometry.length_m
+    extent = getattr(model, "extent_m", None)  # a line of tension lengths: world x
+    if extent is not None:
+        x0, x1 = float(extent[0, 0]), float(extent[-1, 1])
     for k, cp in enumerate(pans):
         sx = strip_centre(cp.panto)[0]
         start = run.start_m - cp.offset_m + sx
@@ -168,6 +175,10 @@ def check_run(scenario, model, pans: list[CoupledPantograph]) -> int:
         _check_on_strip(cp, model, start, src, k)
     if scenario.track is not None:
         check_track(scenario, model, pans)
+    if extent is not None:
+        from pancat.coupling.overlap_setup import check_overlap_run
+
+        check_overlap_run(scenario, model, pans)
     return n_steps_of(scenario)
 
 
@@ -247,7 +258,8 @@ def run_window(scenario, model, pans: list[CoupledPantograph]):
     field = ("analysis.window_m" if a.window_m is not None else
              "analysis.spans" if a.spans is not None else "analysis.skip_m")
     try:
-        window = window_from_section(a, model.geometry.support_x, run.start_m)
+        window = window_from_section(a, getattr(model, "line_support_x",
+                                                model.geometry.support_x), run.start_m)
     except InputError as exc:
         raise InputError(src, field, exc.reason) from None
     for cp in pans:

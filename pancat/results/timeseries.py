@@ -50,6 +50,7 @@ class PantographSeries:
     contact_offset_m: np.ndarray
     wire_uplift_m: np.ndarray
     wind_m_per_s: np.ndarray
+    extra: dict = field(default_factory=dict)  # more channels {name: (n,)}, e.g. per wire
 
     @classmethod
     def empty(cls, name: str, n: int) -> PantographSeries:
@@ -58,7 +59,8 @@ class PantographSeries:
 
     def truncated(self, n: int) -> PantographSeries:
         """The first n samples (views, not copies)."""
-        return PantographSeries(self.name, *(getattr(self, c)[:n] for c in CHANNELS))
+        return PantographSeries(self.name, *(getattr(self, c)[:n] for c in CHANNELS),
+                                extra={c: v[:n] for c, v in self.extra.items()})
 
 
 @dataclass
@@ -89,6 +91,8 @@ class RunTimeSeries:
         for p in self.pantographs:
             for c in CHANNELS:
                 cols[f"{p.name}/{c}"] = np.asarray(getattr(p, c), float)
+            for c, v in p.extra.items():
+                cols[f"{p.name}/{c}"] = np.asarray(v, float)
         return cols
 
     @classmethod
@@ -103,8 +107,10 @@ class RunTimeSeries:
             missing = [c for c in CHANNELS if f"{name}/{c}" not in cols]
             if missing:
                 raise ValueError(f"pantograph {name!r}: missing columns {missing}")
+            extra = {k.split("/", 1)[1]: np.asarray(v, float) for k, v in cols.items()
+                     if k.startswith(f"{name}/") and k.split("/", 1)[1] not in CHANNELS}
             pans.append(PantographSeries(name, *(np.asarray(cols[f"{name}/{c}"], float)
-                                                 for c in CHANNELS)))
+                                                 for c in CHANNELS), extra=extra))
         return cls(np.asarray(cols[TIME_COLUMN], float), pans)
 
 
