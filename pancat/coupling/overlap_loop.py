@@ -10,7 +10,10 @@ contact point, the pantograph the sum; the dewirement rule of that module). Ever
 else (stepping, wind hooks, recording, stops) is the `EnsembleLoop`'s.
 
 Per-wire record: `OverlapLoop.wire_series(k)` gives member k's per-wire channels
-``contact_force_wire<w>_N`` and ``contact_offset_wire<w>_m`` per pantograph.
+``contact_force_wire<w>_N`` and ``contact_offset_wire<w>_m`` per pantograph, and
+``strip_centre_height_m``, the world height of the strip's centre of mass (the height of
+the mechanism: with two contact points on a strip that rolls, the contact points' heights
+differ from it).
 """
 
 from __future__ import annotations
@@ -22,6 +25,8 @@ import numpy as np
 from pancat.coupling.ensemble_loop import EnsembleLoop, Member
 from pancat.kernels import contact as ck
 from pancat.kernels import contact_wires as cw
+
+STRIP_CENTRE = "strip_centre_height_m"
 
 
 def wire_channel_names(n_wires: int) -> list[str]:
@@ -100,6 +105,7 @@ class OverlapLoop(EnsembleLoop):
         store = super().start_recording(n_samples)
         self.wrec = np.full((cw.N_WIRE_CHANNELS, store.t_s.size, self.wireset.present.size),
                             np.nan)
+        self.centre_rec = np.full((store.t_s.size, len(self.contacts)), np.nan)
         return store
 
     def _apply_wires(self, work, x_w, wire, params, n_p, frame, ids, ptr, static_x,
@@ -116,8 +122,20 @@ class OverlapLoop(EnsembleLoop):
             self._wires_apply = fn
             if fn is not cw.contact_apply_wires:
                 self.contact_path = "reference"
-            return changed
-        return self._wires_apply(*args)
+        else:
+            changed = self._wires_apply(*args)
+        if i_rec >= 0:
+            self._record_centres(i_rec)
+        return changed
+
+    def _record_centres(self, i_rec: int) -> None:
+        """World height of each running strip's centre of mass at sample i_rec."""
+        n_p, row = self.n_p, self.centre_rec[i_rec]
+        for j, c in enumerate(self.contacts):
+            if self.active[j // n_p]:
+                p, fr = c.panto.data.xipos[c.panto.strip_id], c.frame
+                row[j] = (fr[ck.FR_ORIGIN + 2] + fr[ck.FR_ROT + 6] * p[0]
+                          + fr[ck.FR_ROT + 7] * p[1] + fr[ck.FR_ROT + 8] * p[2])
 
     def wire_series(self, k: int) -> list[dict[str, np.ndarray]]:
         """Member k's per-wire channels per pantograph: {channel: (n_recorded,)}."""
@@ -131,5 +149,6 @@ class OverlapLoop(EnsembleLoop):
                 jw = j * self.wireset.n_w + w
                 for c in range(cw.N_WIRE_CHANNELS):
                     cols[names[w * cw.N_WIRE_CHANNELS + c]] = self.wrec[c, :n, jw].copy()
+            cols[STRIP_CENTRE] = self.centre_rec[:n, j].copy()
             out.append(cols)
         return out
