@@ -53,6 +53,18 @@ def _sweep(body: str) -> str:
             f'"run.length_m=36.0", "analysis.skip_m=5.0", "wind.on_pantograph=true"]\n{body}')
 
 
+LN5_OVERLAP = (data_dir("catenaries") / "ln5_overlap.toml").read_text()
+
+
+def _overlap(old: str = "", new: str = "", scenario: str = "") -> dict:
+    """A scenario on a copy of ln5_overlap with `old` replaced by `new` in the catenary."""
+    assert old in LN5_OVERLAP
+    run = ('title = "t"\n[run]\nspeed_kmh = 300.0\nlength_m = 100.0\nstart_m = 60.0\n'
+           '[catenary]\nname = "IN/c.toml"\nelement_size_m = 1.0\n[[pantographs]]\n'
+           'model = "cx"\n[analysis]\nskip_m = 10.0\n')
+    return {"c.toml": LN5_OVERLAP.replace(old, new), "s.toml": run + scenario}
+
+
 GRID = '[grid]\nspeed_kmh = [200.0]\nwind_speed_ms = [0.0]\n'
 LATIN1 = 'title = "Caténaire"\n'.encode("latin-1")
 
@@ -236,6 +248,28 @@ CASES = [
     ("sweep-out-file", {"f": "x"}, ["sweep", str(DEMO), "--out", "IN/f"], ["--out", "file"]),
     ("sweep-out-name-too-long", {}, ["sweep", str(DEMO), "--out", "OUT/" + "s" * 300],
      ["--out", "limit"]),
+    # --- tension lengths and overlaps
+    ("ov-never-equal-height", _overlap("rise_m = [0.5, 0.0, 0.0, 0.0]",
+                                       "rise_m = [0.5, 0.2, 0.0, 0.0]"),
+     ["run", "IN/s.toml"], ["c.toml", "tension_lengths.rise_m", "equal height"]),
+    ("ov-rise-count", _overlap("rise_m = [0.5, 0.0, 0.0, 0.0]", "rise_m = [0.5, 0.0]"),
+     ["run", "IN/s.toml"], ["c.toml", "tension_lengths.rise_m", "overlap_spans + 1"]),
+    ("ov-spans-sum", _overlap("spans = [12, 11]", "spans = [12, 12]"),
+     ["run", "IN/s.toml"], ["c.toml", "tension_lengths.spans", "spans.count"]),
+    ("ov-length-too-short", _overlap("spans = [12, 11]\n", "spans = [3, 20]\n"),
+     ["run", "IN/s.toml"], ["c.toml", "tension_lengths.spans", "at least 4"]),
+    ("ov-line-ends", _overlap('line_ends = "pinned"', 'line_ends = "supported"'),
+     ["run", "IN/s.toml"], ["c.toml", "supports.line_ends", "pinned"]),
+    ("ov-wires-off-the-strip", _overlap("lateral_distance_m = 0.2", "lateral_distance_m = 0.8"),
+     ["run", "IN/s.toml"], ["c.toml", "tension_lengths.lateral_distance_m", "half-length"]),
+    ("ov-stagger-off-the-strip", _overlap("stagger_m = [0.2, -0.2]", "stagger_m = [0.4, -0.4]"),
+     ["run", "IN/s.toml"], ["c.toml", "geometry.stagger_m", "half-length"]),
+    ("ov-start-in-overlap", _overlap(), ["run", "IN/s.toml", "--set", "run.start_m=500.0"],
+     ["s.toml", "run.start_m", "before the first overlap"]),
+    ("ov-spans-override", _overlap(), ["run", "IN/s.toml", "--set", "catenary.spans=10"],
+     ["s.toml", "catenary.spans", "tension lengths"]),
+    ("ov-wind-on-wires", _overlap(scenario="[wind]\non_catenary = true\n"),
+     ["run", "IN/s.toml"], ["s.toml", "wind.on_catenary", "tension lengths"]),
     # --- validation settings
     ("validate-model-parameter", {}, ["validate", "en50318", "--set", "catenary.spans=3"],
      ["catenary.spans", "EN 50318"]),
