@@ -116,13 +116,20 @@ def _wind_hooks(scenario, model, pantographs: list[CoupledPantograph],
     except ImportError as exc:
         raise InputError(scenario.source, "wind", f"wind coupling not available ({exc})") \
             from None
-    hooks = make_wind_hooks(scenario, model, pantographs, field=wind_field)
+    hooks = make_wind_hooks(scenario, _wind_view(model), pantographs, field=wind_field)
     alignment = track_alignment(scenario) if getattr(scenario, "track", None) else None
     if alignment is not None:  # the wind's direction is fixed in the world: turn it
         from pancat.coupling.track_wind import curve_wind_hooks
 
         hooks = curve_wind_hooks(hooks, scenario, model, pantographs, alignment)
     return hooks
+
+
+def _wind_view(model):
+    """The model as the wind sees it: a line of tension lengths with its stations at their
+    world x (`OverlapModel.wind_view`), any other model as it is."""
+    view = getattr(model, "wind_view", None)
+    return model if view is None else view()
 
 
 def _strip_half_length(panto) -> float:
@@ -200,7 +207,8 @@ def _ensemble_wind(scenarios, model, parts: list[_MemberParts], fields):
     except ImportError:
         return None
     try:
-        return make_ensemble_wind(scenarios, model, [p.pans for p in parts], fields)
+        return make_ensemble_wind(scenarios, _wind_view(model), [p.pans for p in parts],
+                                  fields)
     except ImportError as exc:
         raise InputError(scenarios[0].source, "wind",
                          f"wind coupling not available ({exc})") from None
@@ -365,8 +373,9 @@ def run_ensemble(scenarios: Sequence, out_dirs: Sequence | None = None,
             meta.extra["ensemble_size"] = n
         if any(getattr(r, "wants_geometry", False) for r in recs):
             handle = MemberHandle(loop, k)
-            loop.states[k].geometry = lambda h=handle: scene_geometry(h)
-            meta.static = scene_geometry(handle)
+            scene = _scene_of(model)
+            loop.states[k].geometry = lambda h=handle, scene=scene: scene(h)
+            meta.static = scene(handle)
             meta.meshes = pantograph_meshes(handle)
         for r in recs:
             r.on_start(meta)
@@ -401,6 +410,15 @@ def run_ensemble(scenarios: Sequence, out_dirs: Sequence | None = None,
         results.append(RunResult(summary, series, outcome.status, outcome,
                                  None if out_dir is None else Path(out_dir), support))
     return results
+
+
+def _scene_of(model):
+    """`scene_geometry`, at world x on a line of tension lengths."""
+    if getattr(model, "lengths", None) is None:
+        return scene_geometry
+    from pancat.coupling.overlap_loop import world_scene
+
+    return lambda handle: world_scene(scene_geometry(handle), model)
 
 
 def _loop_class(model):

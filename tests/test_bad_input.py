@@ -268,8 +268,9 @@ CASES = [
      ["s.toml", "run.start_m", "before the first overlap"]),
     ("ov-spans-override", _overlap(), ["run", "IN/s.toml", "--set", "catenary.spans=10"],
      ["s.toml", "catenary.spans", "tension lengths"]),
-    ("ov-wind-on-wires", _overlap(scenario="[wind]\non_catenary = true\n"),
-     ["run", "IN/s.toml"], ["s.toml", "wind.on_catenary", "tension lengths"]),
+    ("ov-curved-track", _overlap(scenario='[[track.segments]]\nkind = "straight"\n'
+                                          'length_m = 2000.0\n'),
+     ["run", "IN/s.toml"], ["s.toml", "track", "tension lengths"]),
     # --- validation settings
     ("validate-model-parameter", {}, ["validate", "en50318", "--set", "catenary.spans=3"],
      ["catenary.spans", "EN 50318"]),

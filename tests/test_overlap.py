@@ -229,3 +229,27 @@ def test_contact_wire_dofs_are_per_length():
     assert np.max(np.abs(u[:n0])) > 1e-3 and np.max(np.abs(u[n0:])) == 0.0
     st = model.geometry.support_station
     assert asm.full_dof(st[-1], 0) < model.vertical.free_of_full.size
+
+
+def test_both_wires_of_the_overlap_see_the_wind_at_their_world_x():
+    """The wind samples its field at the stations' world x: at one x in the overlap the two
+    lengths' wires see the same turbulent wind, and the second length's stations see the
+    field where they stand, not at their line coordinate."""
+    from pancat.coupling.contact import contact_law_from_section
+    from pancat.simulation import _wind_hooks
+
+    sc = load_scenario("ln5_overlap", ["wind.on_catenary=true", "wind.on_pantograph=true",
+                                       'catenary.planes="both"'])
+    model = build_catenary(sc, "both")
+    pans = build_pantographs(sc, model, contact_law_from_section(sc.contact))
+    hooks = _wind_hooks(sc, model, pans)
+    node = hooks.wind.catenary.node_wind
+    s = model.geometry.station_x
+    y, z = np.empty(s.size), np.empty(s.size)
+    node(0.7, y, z)
+    n0 = model.lengths[0].geometry.station_x.size
+    x0, x1 = model.world_x(s[:n0]), model.world_x(s[n0:])
+    both = (x1 >= 486.0) & (x1 <= 648.0)
+    np.testing.assert_allclose(np.interp(x1[both], x0, y[:n0]), y[n0:][both], rtol=1e-6)
+    assert np.std(y) > 1.0  # turbulent: a real comparison
+    assert x1[0] == pytest.approx(486.0) and x1[-1] == pytest.approx(1080.0)

@@ -84,6 +84,16 @@ class OverlapModel(CatenaryModel):
         """Line coordinate s [m] of length `wire`'s wire at world x [m]."""
         return np.asarray(x, dtype=float) + self.shift_m[wire]
 
+    def wind_view(self) -> CatenaryModel:
+        """This model with its geometry's positions at world x (stations, droppers,
+        supports: the same order and count), for the wind, which samples its field at the
+        stations' positions and loads them station by station."""
+        g = self.geometry
+        geom = dataclasses.replace(g, station_x=self.world_x(g.station_x),
+                                   support_x=self.world_x(g.support_x),
+                                   dropper_x=self.world_x(g.dropper_x))
+        return dataclasses.replace(self, geometry=geom)
+
     def world_x(self, s) -> np.ndarray:
         """World x [m] of line coordinates s [m] (each s in its own block)."""
         s = np.asarray(s, dtype=float)

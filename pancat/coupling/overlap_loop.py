@@ -27,6 +27,7 @@ from pancat.kernels import contact as ck
 from pancat.kernels import contact_wires as cw
 
 STRIP_CENTRE = "strip_centre_height_m"
+"""Per-pantograph channel: world height of the strip's centre of mass [m]."""
 
 
 def wire_channel_names(n_wires: int) -> list[str]:
@@ -59,17 +60,17 @@ class WireSet:
         self.load_x, self.load_fz, self.load_fy = (self.load[i].reshape(n, n_p * w)
                                                    for i in range(3))
         self.wcur = np.zeros((cw.N_WIRE_CHANNELS, n * n_p * w))
+        self._positions = cw.wire_read_positions
+        fn, _ = ck.compiled_or_python(self._positions, np.zeros(0), self.shift, self.s_lo,
+                                      self.s_hi, np.zeros(0), np.zeros(0, dtype=bool))
+        self._positions = fn
 
     def contact_wire(self, x: np.ndarray, out: np.ndarray) -> np.ndarray:
-        """Read every wire spanning x (N, P) [m]; `out` (N, P, 6) gets the main block's
-        reading (wire 0 where present) for callers that look at one wire."""
-        n, n_p, w = x.shape[0], x.shape[1], self.n_w
-        s = x[:, :, None] + self.shift
-        pres = (s >= self.s_lo) & (s <= self.s_hi)
-        self.present[:] = pres.reshape(-1)
-        self.s_w[:] = np.clip(s, self.s_lo, self.s_hi).reshape(n, n_p * w)
+        """Read every wire spanning x (N, P) [m] into `wires` (N, P W, 6); `out` is the
+        loop's one-wire buffer, which the wires' contact pass does not read (left as is)."""
+        self._positions(x.reshape(-1), self.shift, self.s_lo, self.s_hi,
+                        self.s_w.reshape(-1), self.present)
         self._cat.contact_wire(self.s_w, self.wires)
-        out[:] = self.wires.reshape(n, n_p, w, 6)[:, :, 0]
         return out
 
     def set_contact_loads(self, x, fz, fy) -> None:
@@ -92,7 +93,7 @@ class OverlapLoop(EnsembleLoop):
                  path: str = "auto", wind=None):
         n_p = len(members[0].pantographs)
         self.wireset = WireSet(catenary, catenary.model, n_p)
-        self.wrec = np.full((cw.N_WIRE_CHANNELS, 1, self.wireset.present.size), np.nan)
+        self._record_arrays(1)
         super().__init__(self.wireset, members, record_interval, path, wind)
         self._wires_apply, self._wires_first = cw.contact_apply_wires, True
         if self.contact_path == "reference":
@@ -101,41 +102,40 @@ class OverlapLoop(EnsembleLoop):
             self._wires_first = False
         self._contact_apply = self._apply_wires
 
-    def start_recording(self, n_samples: int | None = None):
-        store = super().start_recording(n_samples)
-        self.wrec = np.full((cw.N_WIRE_CHANNELS, store.t_s.size, self.wireset.present.size),
-                            np.nan)
-        self.centre_rec = np.full((store.t_s.size, len(self.contacts)), np.nan)
-        return store
+    def _record_arrays(self, n_samples: int) -> None:
+        n_jw = self.wireset.present.size
+        self.wrec = np.full((cw.N_WIRE_CHANNELS, n_samples, n_jw), np.nan)
+        self.centre_rec = np.full((n_samples, n_jw // self.wireset.n_w), np.nan)
 
-    def _apply_wires(self, work, x_w, wire, params, n_p, frame, ids, ptr, static_x,
-                     static_nodes, has_offset, off_par, off_dz, active, status, stops, load,
-                     cur, rec, counts, t, i_rec):
-        ws = self.wireset
-        args = (work, x_w, ws.wires.reshape(-1, 6), ws.present, ws.s_w.reshape(-1), ws.s_lo,
-                ws.s_hi, ws.n_w, params, n_p, frame, ids, ptr, static_x, static_nodes,
-                active, status, stops, ws.load, cur, rec, counts, ws.wcur, self.wrec, t,
-                i_rec)
+    def start_recording(self, n_samples: int | None = None):
+        if n_samples is None:
+            n_samples = max(m.n_steps for m in self.members) // self.record_interval + 1
+        self._record_arrays(n_samples)
+        return super().start_recording(n_samples)
+
+    def _bind_args(self) -> None:
+        super()._bind_args()
+        ws, store = self.wireset, self.store
+        rec = self.cur[:, None, :] if store is None else store.rec  # no record: never written
+        counts = np.zeros(self.n_members, np.int64) if store is None else store.counts
+        self._wire_args = (self.work, self.x_w, ws.wires.reshape(-1, 6), ws.present,
+                           ws.s_w.reshape(-1), ws.s_lo, ws.s_hi, ws.n_w, self.params,
+                           self.n_p, self.frame, self.ids, self.ptr, self.static_x,
+                           self.static_nodes, self.active, self.status, self.stops, ws.load,
+                           self.cur, rec, counts, ws.wcur, self.wrec, self.centre_rec)
+
+    def _apply_wires(self, *args):
+        """The contact pass on every wire (in place of `contact_apply`; its arguments but
+        the last two, t and i_rec, are bound in `_wire_args`)."""
         if self._wires_first:  # compiled on the first call, or its Python form
             self._wires_first = False
-            fn, changed = ck.compiled_or_python(cw.contact_apply_wires, *args)
+            fn, changed = ck.compiled_or_python(cw.contact_apply_wires, *self._wire_args,
+                                                *args[-2:])
             self._wires_apply = fn
             if fn is not cw.contact_apply_wires:
                 self.contact_path = "reference"
-        else:
-            changed = self._wires_apply(*args)
-        if i_rec >= 0:
-            self._record_centres(i_rec)
-        return changed
-
-    def _record_centres(self, i_rec: int) -> None:
-        """World height of each running strip's centre of mass at sample i_rec."""
-        n_p, row = self.n_p, self.centre_rec[i_rec]
-        for j, c in enumerate(self.contacts):
-            if self.active[j // n_p]:
-                p, fr = c.panto.data.xipos[c.panto.strip_id], c.frame
-                row[j] = (fr[ck.FR_ORIGIN + 2] + fr[ck.FR_ROT + 6] * p[0]
-                          + fr[ck.FR_ROT + 7] * p[1] + fr[ck.FR_ROT + 8] * p[2])
+            return changed
+        return self._wires_apply(*self._wire_args, *args[-2:])
 
     def wire_series(self, k: int) -> list[dict[str, np.ndarray]]:
         """Member k's per-wire channels per pantograph: {channel: (n_recorded,)}."""
@@ -152,3 +152,26 @@ class OverlapLoop(EnsembleLoop):
             cols[STRIP_CENTRE] = self.centre_rec[:n, j].copy()
             out.append(cols)
         return out
+
+
+def world_scene(geo, model):
+    """A `SceneGeometry` of an `OverlapModel` at world x: each tension length's wires as
+    their own line strips (``contact_wire_<j>``, ``messenger_wire_<j>``: no strip runs
+    from one length's anchor to the next's), droppers and steady arms moved from the line
+    coordinate to world x."""
+    import dataclasses
+
+    bounds = np.cumsum([0] + [m.geometry.station_x.size for m in model.lengths])
+    wires = {}
+    for key, nodes in geo.wires.items():
+        for j in range(model.n_wires):
+            part = np.array(nodes[bounds[j]:bounds[j + 1]], float)
+            part[:, 0] -= model.shift_m[j]
+            wires[f"{key}_{j}"] = part
+    segments = {}
+    for key, seg in geo.segments.items():
+        seg = np.array(seg, float)
+        if seg.size:
+            seg[..., 0] = model.world_x(seg[..., 0])
+        segments[key] = seg
+    return dataclasses.replace(geo, wires=wires, segments=segments)

@@ -5,7 +5,7 @@ whose catenary file has ``[tension_lengths]``; `check_overlap_run` checks, befor
 anything is simulated, what such a run needs: it starts on the first length's own wire
 (one wire at the static start), every contact wire in running lies on the strip, and it
 asks for nothing the overlap model does not do yet (a curved track, a built line with
-imperfections or climate, wind on the wires). Each failure is an `InputError` naming the
+imperfections or climate). Each failure is an `InputError` naming the
 file and the field.
 """
 
@@ -37,9 +37,6 @@ def build_overlap_catenary(scenario, spec, planes: str):
         if getattr(scenario, name, None) is not None:
             raise InputError(src, name, f"[{name}] is not supported on a line of several "
                              "tension lengths yet (give one or the other)")
-    if scenario.wind.on_catenary:
-        raise InputError(src, "wind.on_catenary", "wind on the wires of a line of several "
-                         "tension lengths is not supported yet (wind.on_pantograph is)")
     try:
         model = build_overlap_model(spec, sec.element_size_m, planes)
     except ValueError as exc:

@@ -57,9 +57,22 @@ N_WIRE_CHANNELS = 2
 
 
 @njit
+def wire_read_positions(x_w, shift, s_lo, s_hi, s_w, present):
+    """Line coordinate s = x + shift_w of every wire at every strip, clipped to the wire's
+    ends, and whether the wire spans x (x_w (NP,), shift/s_lo/s_hi (W,), out (NP W,))."""
+    n_w = shift.size
+    for j in range(x_w.size):
+        for w in range(n_w):
+            s = x_w[j] + shift[w]
+            jw = j * n_w + w
+            present[jw] = s_lo[w] <= s <= s_hi[w]
+            s_w[jw] = min(max(s, s_lo[w]), s_hi[w])
+
+
+@njit
 def contact_apply_wires(work, x_w, wires, present, s_w, s_lo, s_hi, n_w, params, n_p,
                         frame, ids, ptr, static_x, static_nodes, active, status, stops,
-                        load, cur, rec, counts, wcur, wrec, t, i_rec):
+                        load, cur, rec, counts, wcur, wrec, crec, t, i_rec):
     """Contact forces of every active (k, p) with every present wire at t_n.
 
     Args:
@@ -75,6 +88,7 @@ def contact_apply_wires(work, x_w, wires, present, s_w, s_lo, s_hi, n_w, params,
         load: out (3, NP W) FE point loads: s [m], f_z, f_y [N] on each wire.
         wcur: out (N_WIRE_CHANNELS, NP W) each wire's force [N] and contact offset [m]
             (NaN where absent); wrec: (N_WIRE_CHANNELS, n_samples, NP W) its record.
+        crec: (n_samples, NP) record of the world height of each strip's centre of mass.
 
     Returns:
         The number of members whose status changed in this call.
@@ -185,6 +199,9 @@ def contact_apply_wires(work, x_w, wires, present, s_w, s_lo, s_hi, n_w, params,
             zs = hermite_value(static_x, static_nodes[k, 0], static_nodes[k, 1], main_s)
             cur[0, j], cur[1, j], cur[2, j], cur[3, j] = xw, f_sum, best[2], best[4]
             cur[4, j] = wires[jm, 0] - zs
+            if i_rec >= 0:
+                crec[i_rec, j] = (fr[FR_ORIGIN + 2] + fr[6] * com[b, 0] + fr[7] * com[b, 1]
+                                  + fr[8] * com[b, 2])
         if status[k] != before:
             changed += 1
         if stopped:
