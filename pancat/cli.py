@@ -69,7 +69,8 @@ def run(scenario: str = typer.Argument(..., help="Scenario file or packaged name
 
 
 @app.command()
-def study(name: str = typer.Argument(..., help="Study name: pombo2009, imperfect_line or curve."),
+def study(name: str = typer.Argument(..., help="Study name: pombo2009, imperfect_line, curve or "
+                                             "overlap_curve."),
           out: str = _OUT, rerun: str | None = _RERUN, set_: list[str] = _SET,
           sway: bool = typer.Option(False, "--sway", help="Add the carbody-sway case (e)."),
           quiet: bool = _QUIET) -> None:

@@ -1,5 +1,5 @@
 """Packaged studies: ``run_study("pombo2009", out_dir)``, ``run_study("imperfect_line", ...)``,
-``run_study("curve", out_dir)``."""
+``run_study("curve", out_dir)``, ``run_study("overlap_curve", out_dir)``."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from pathlib import Path
 
 from pancat.errors import InputError
 
-STUDIES = ("pombo2009", "imperfect_line", "curve")
+STUDIES = ("pombo2009", "imperfect_line", "curve", "overlap_curve")
 
 
 def run_study(name: str, out_dir: str | Path, **kwargs):
@@ -22,6 +22,10 @@ def run_study(name: str, out_dir: str | Path, **kwargs):
         from pancat.studies.imperfect_line import run_imperfect_line
 
         return run_imperfect_line(out_dir, **kwargs)
+    if name == "overlap_curve":
+        from pancat.studies.overlap_curve import run_overlap_curve
+
+        return run_overlap_curve(out_dir, **kwargs)
     if name == "curve":
         from pancat.studies.curve import run_curve
 
