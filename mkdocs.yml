@@ -69,6 +69,7 @@ nav:
       - Reliability: guide/reliability.md
       - Imperfect lines: guide/imperfect-lines.md
       - Real lines (curved track): guide/real-lines.md
+      - Real lines (tension lengths and overlaps): guide/overlaps.md
       - Editor support (JSON Schemas): guide/schemas.md
   - Physics and modelling:
       - Catenary: physics/catenary.md

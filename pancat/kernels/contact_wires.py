@@ -82,9 +82,10 @@ def contact_apply_wires(work, x_w, wires, present, s_w, s_lo, s_hi, n_w, params,
         present: (NP W,) bool, wire w spans x_w; s_w: (NP W,) line coordinate read [m].
         s_lo, s_hi: (W,) line coordinates of each wire's ends [m] (loads are kept inside).
         n_w: wires per pantograph W.
-        params, n_p, frame, ids, ptr, static_x, static_nodes, active, status, stops, cur,
-            rec, counts, t, i_rec: as `contact.contact_apply` (static_x and static_nodes
-            on the line coordinate).
+        params: (N, N_PARAMS) and the other arguments not listed here (n_p, frame, ids,
+            ptr, static_x, static_nodes, active, status, stops, cur, rec, counts, t,
+            i_rec): as `contact.contact_apply` (static_x and static_nodes on the line
+            coordinate).
         load: out (3, NP W) FE point loads: s [m], f_z, f_y [N] on each wire.
         wcur: out (N_WIRE_CHANNELS, NP W) each wire's force [N] and contact offset [m]
             (NaN where absent); wrec: (N_WIRE_CHANNELS, n_samples, NP W) its record.
