@@ -44,14 +44,16 @@ def progress_bar(label: str, total_s: float, quiet: bool = False):
             bar.close()
 
 
-def rerun_recorder_for(scenario, path: Path):
-    """A `RerunRecorder` at the scenario's display rate and magnification."""
+def rerun_recorder_for(scenario, path: Path, plan_view: bool = False):
+    """A `RerunRecorder` at the scenario's display rate and magnification (with a view
+    from above when `plan_view`)."""
     from pancat.recorders.rerun_recorder import RerunRecorder
 
     out = scenario.output
     return RerunRecorder(path, display_rate_hz=out.display_rate_hz,
                          magnification=out.deflection_magnification,
-                         application_id=f"pancat {Path(str(scenario.source)).stem}")
+                         application_id=f"pancat {Path(str(scenario.source)).stem}",
+                         plan_view=plan_view)
 
 
 def run_one(scenario_name: str | Path, out_dir: str | Path, overrides: Sequence[str] = (),

@@ -9,7 +9,7 @@ from pancat.studies import STUDIES, run_study
 
 def test_overlap_curve_study_small(tmp_path):
     """The windy overlap and the calm curve: each runs to its end, the figures, the table
-    and the windy overlap's recording are written."""
+    and the windy overlap's recording (both lengths' wires drawn over time) are written."""
     assert "overlap_curve" in STUDIES
     rrd = tmp_path / "rec.rrd"
     result = run_study("overlap_curve", tmp_path, quiet=True, size="small", rerun=rrd,
@@ -21,7 +21,11 @@ def test_overlap_curve_study_small(tmp_path):
     for name in ("overlap_force.png", "overlap_contact_point.png", "curve_force.png",
                  "curve_contact_point.png", "statistics.md"):
         assert (tmp_path / name).is_file(), name
-    assert (tmp_path / "rec_overlap.rrd").stat().st_size > 0
+    from pancat.recorders.rerun_recorder import recording_entities
+
+    entities = recording_entities(tmp_path / "rec_overlap.rrd")
+    for wire in ("contact_wire_0", "contact_wire_1", "messenger_wire_1"):
+        assert entities.get(f"/world/catenary/{wire}", 0) > 0, sorted(entities)
     assert not (tmp_path / "rec_curve.rrd").exists()  # curve_d was not run
 
 

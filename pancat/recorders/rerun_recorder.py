@@ -50,6 +50,8 @@ class RerunRecorder:
         wind_arrow_s: arrow length per m/s of wind [s].
         flush_frames: geometry frames buffered before one `send_columns` call [-].
         interval_steps: scalar series every n-th loop step [-].
+        plan_view: add a view of the scene from above (the line in plan: curves, the two
+            wires of an overlap) beside the 3D one.
     """
 
     wants_geometry = True
@@ -59,7 +61,7 @@ class RerunRecorder:
                  magnification: float = 20.0, view_half_length_m: float = 150.0,
                  force_arrow_m_per_N: float = 0.004, wind_arrow_s: float = 0.05,
                  flush_frames: int = 50, interval_steps: int = 1,
-                 application_id: str = "pancat"):
+                 application_id: str = "pancat", plan_view: bool = False):
         if display_rate_hz <= 0 or magnification <= 0 or view_half_length_m <= 0:
             raise ValueError("display rate, magnification and view length must be > 0")
         self.path = Path(path)
@@ -68,13 +70,15 @@ class RerunRecorder:
         self.force_scale, self.wind_scale = force_arrow_m_per_N, wind_arrow_s
         self.flush_frames, self.interval_steps = flush_frames, interval_steps
         self.application_id = application_id
+        self.plan_view = bool(plan_view)
         self.geometry_frames = 0
 
     def on_start(self, meta: RunMeta) -> None:
         self.meta = meta
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self.rec = rr.RecordingStream(self.application_id)
-        self.rec.save(self.path, default_blueprint=_blueprint())
+        self.rec.save(self.path, default_blueprint=_blueprint(
+            self.view_half_length_m if self.plan_view else None))
         step = meta.dt_s * self.interval_steps  # the loop calls us every interval_steps
         self.stride = self.interval_steps * max(1, round(1.0 / (self.display_rate_hz * step)))
         n = meta.n_steps // self.interval_steps + 1
@@ -207,12 +211,19 @@ def _columns(kind: str, items: list):
         origins=np.concatenate([o for o, _ in items]),
         vectors=np.concatenate([v for _, v in items])).partition([len(o) for o, _ in items])
 
-def _blueprint():
-    """Default layout: the 3D scene above, the scalar series below."""
+def _blueprint(plan_half_length_m: float | None = None):
+    """Default layout: the 3D scene above, the scalar series below; with a plan half-length
+    [m], the scene seen from above (x to the right, y up the screen) beside the 3D one."""
     import rerun.blueprint as rrb
 
+    scene = rrb.Spatial3DView(origin="world", name="scene (train frame)")
+    if plan_half_length_m is not None:
+        eye = rrb.EyeControls3D(position=[0.0, 0.0, 1.5 * plan_half_length_m],
+                                look_target=[0.0, 0.0, 0.0], eye_up=[0.0, 1.0, 0.0])
+        plan = rrb.Spatial3DView(origin="world", name="plan (from above)", eye_controls=eye)
+        scene = rrb.Horizontal(scene, plan)
     return rrb.Blueprint(rrb.Vertical(
-        rrb.Spatial3DView(origin="world", name="scene (train frame)"),
+        scene,
         rrb.TimeSeriesView(origin="series", name="series"),
         row_shares=[3, 2],
     ))

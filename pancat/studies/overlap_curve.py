@@ -10,8 +10,9 @@ pantograph. Written in the output folder: one run folder per case,
 ``overlap_contact_point.png`` (each wire's contact point on the strip, with the strip's
 working half-length), ``curve_force.png``, ``curve_contact_point.png``,
 ``statistics.md`` / ``.csv`` and, with a rerun file ``<name>.rrd``, recordings of the
-windy cases: ``<name>_overlap.rrd`` (both wires of the overlap) and
-``<name>_curve.rrd`` (the curved line). ``size="small"`` runs a 100-150 m piece of
+windy cases with a view from above beside the 3D one: ``<name>_overlap.rrd`` (both
+wires of the overlap, one line strip per tension length) and ``<name>_curve.rrd`` (the
+curved line). ``size="small"`` runs a 100-150 m piece of
 each (for tests).
 """
 
@@ -78,7 +79,8 @@ def run_overlap_curve(out_dir: str | Path, rerun: str | Path | None = None,
         recs = []
         if rerun is not None and c.endswith("_d"):
             path = Path(rerun)
-            recs = [rerun_recorder_for(sc, path.with_name(f"{path.stem}_{c[:-2]}.rrd"))]
+            recs = [rerun_recorder_for(sc, path.with_name(f"{path.stem}_{c[:-2]}.rrd"),
+                                       plan_view=True)]
         label = f"({c}) {CASES[c][0]}"
         with progress_bar(label, sc.run.length_m / sc.run.speed_ms, quiet) as progress:
             run = run_scenario(sc, out_dir=out / f"case_{c}", recorders=recs,
