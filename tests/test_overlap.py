@@ -253,3 +253,20 @@ def test_both_wires_of_the_overlap_see_the_wind_at_their_world_x():
     np.testing.assert_allclose(np.interp(x1[both], x0, y[:n0]), y[n0:][both], rtol=1e-6)
     assert np.std(y) > 1.0  # turbulent: a real comparison
     assert x1[0] == pytest.approx(486.0) and x1[-1] == pytest.approx(1080.0)
+
+
+def test_reference_path_matches_the_kernels(monkeypatch):
+    """Through the incoming wire's touch-down, the overlap's contact in Python with the
+    LAPACK integrators (PANCAT_COMPUTE_PATH=reference) gives the compiled run's forces."""
+    over = ["run.start_m=450.0", "run.length_m=100.0", "analysis.window_m=[460.0, 545.0]",
+            "output.plots=false"]
+    fast = run_scenario(load_scenario("ln5_overlap", over))
+    monkeypatch.setenv("PANCAT_COMPUTE_PATH", "reference")
+    ref = run_scenario(load_scenario("ln5_overlap", over))
+    assert fast.summary["compute_path"] == "kernel" and ref.summary["compute_path"] == \
+        "reference"
+    a, b = fast.series.pantographs[0], ref.series.pantographs[0]
+    assert np.max(a.extra["contact_force_wire1_N"]) > 50.0  # both wires were touched
+    for key in ("contact_force_wire0_N", "contact_force_wire1_N"):
+        np.testing.assert_allclose(a.extra[key], b.extra[key], atol=1e-6)
+    np.testing.assert_allclose(a.force_raw_N, b.force_raw_N, atol=1e-6)
