@@ -270,3 +270,24 @@ def test_reference_path_matches_the_kernels(monkeypatch):
     for key in ("contact_force_wire0_N", "contact_force_wire1_N"):
         np.testing.assert_allclose(a.extra[key], b.extra[key], atol=1e-6)
     np.testing.assert_allclose(a.force_raw_N, b.force_raw_N, atol=1e-6)
+
+
+def test_dewirement_rule_below_and_above_the_strip():
+    """A steady 45 m/s wind towards -y pushes the incoming wire (at -0.1 m in the overlap)
+    q L^2 / (8 T) = 0.26 m further out, beyond the strip's 0.335 m. Over the first overlap
+    span (486-540 m) it hangs there *above* the strip, descending from its anchor: no
+    dewirement. Over the transfer span it is in running, below the strip: the run stops
+    there with status "dewirement" and says where."""
+    wind = ['catenary.planes="both"', "wind.on_catenary=true", "wind.speed_ms=45.0",
+            "wind.direction_deg=-90.0", "wind.turbulence_u=0.0", "wind.turbulence_w=0.0"]
+    res = run_scenario(load_scenario("ln5_overlap", [
+        "run.start_m=470.0", "run.length_m=120.0", "analysis.window_m=[480.0, 585.0]",
+        "output.plots=false"] + wind))
+    assert res.status == "dewirement"
+    x = res.summary["dewirement_position_m"]
+    assert 545.0 < x < 590.0, x
+    s = res.series.pantographs[0]
+    off1 = s.extra["contact_offset_wire1_m"]
+    first = (s.x_m > 495.0) & (s.x_m < 530.0)
+    assert np.nanmax(np.abs(off1[first])) > 0.335  # off the strip, above it: no stop there
+    assert np.all(s.extra["contact_force_wire1_N"][first] == 0.0)
