@@ -64,6 +64,7 @@ class WireSet:
         fn, _ = ck.compiled_or_python(self._positions, np.zeros(0), self.shift, self.s_lo,
                                       self.s_hi, np.zeros(0), np.zeros(0, dtype=bool))
         self._positions = fn
+        self._members = getattr(integrator, "members", None)
 
     def contact_wire(self, x: np.ndarray, out: np.ndarray) -> np.ndarray:
         """Read every wire spanning x (N, P) [m] into `wires` (N, P W, 6); `out` is the
@@ -78,6 +79,19 @@ class WireSet:
         per-pantograph totals, not used)."""
         self._cat.set_contact_loads(self.load_x, self.load_fz,
                                     None if fy is None else self.load_fy)
+
+    # the loop's per-step calls, forwarded without `__getattr__` (and its exception for an
+    # attribute the integrator does not have)
+    @property
+    def members(self):
+        """The reference ensemble's integrators, or None (the kernel path)."""
+        return self._members
+
+    def step(self, active=None) -> None:
+        self._cat.step(active)
+
+    def steady_arm_uplift(self, out):
+        return self._cat.steady_arm_uplift(out)
 
     def __getattr__(self, name):
         return getattr(self._cat, name)

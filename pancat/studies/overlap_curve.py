@@ -12,7 +12,7 @@ working half-length), ``curve_force.png``, ``curve_contact_point.png``,
 ``statistics.md`` / ``.csv`` and, with a rerun file ``<name>.rrd``, recordings of the
 windy cases with a view from above beside the 3D one: ``<name>_overlap.rrd`` (both
 wires of the overlap, one line strip per tension length) and ``<name>_curve.rrd`` (the
-curved line). ``size="small"`` runs a 100-150 m piece of
+curved line). ``size="small"`` runs an 80-150 m piece of
 each (for tests).
 """
 
@@ -33,12 +33,12 @@ CASES = {
     "curve_d": ("curve, Pombo (d) cross-wind", "ln5_curve", WIND_ON),
 }
 SMALL = {
-    "ln5_overlap": ["run.length_m=100.0", "run.start_m=450.0",
-                    "analysis.window_m=[460.0, 545.0]", "output.plots=false",
+    "ln5_overlap": ["run.length_m=80.0", "run.start_m=470.0",
+                    "analysis.window_m=[480.0, 545.0]", "output.plots=false",
                     "output.timeseries=\"none\""],
     "ln5_curve": curve.SMALL,
 }
-"""The small size: 100 m into the overlap (past the incoming wire's touch-down near
+"""The small size: 80 m into the overlap (past the incoming wire's touch-down near
 540 m), and the curve study's small piece."""
 
 
