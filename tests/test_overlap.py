@@ -291,3 +291,19 @@ def test_dewirement_rule_below_and_above_the_strip():
     first = (s.x_m > 495.0) & (s.x_m < 530.0)
     assert np.nanmax(np.abs(off1[first])) > 0.335  # off the strip, above it: no stop there
     assert np.all(s.extra["contact_force_wire1_N"][first] == 0.0)
+
+
+def test_analysis_spans_count_the_line_supports():
+    """`analysis.spans` on a line of tension lengths counts the line's supports (world x),
+    not the line coordinate of the FE blocks."""
+    import dataclasses
+
+    from pancat.coupling.setup import run_window
+
+    sc = load_scenario("ln5_overlap")
+    sc = dataclasses.replace(sc, analysis=dataclasses.replace(sc.analysis, window_m=None,
+                                                              spans=(14, 17)))
+    model = build_catenary(sc, "vertical")
+    pans = build_pantographs(sc, model, contact_law_from_section(sc.contact))
+    window = run_window(sc, model, pans)
+    assert (window.start_m, window.end_m) == (13 * 54.0, 17 * 54.0)

@@ -76,6 +76,12 @@ class OverlapModel(CatenaryModel):
         """Contact wires (tension lengths) W."""
         return len(self.lengths)
 
+    @property
+    def line_support_x(self) -> np.ndarray:
+        """World x of the line's supports [m], shape (spans.count + 1,)."""
+        spec = self.spec
+        return spec.spans.length_m * np.arange(spec.spans.count + 1, dtype=float)
+
     def wires_at(self, x: float) -> list[int]:
         """Tension lengths whose span covers the world position x [m]."""
         return [j for j, (a, b) in enumerate(self.extent_m) if a <= x <= b]
@@ -227,12 +233,3 @@ def _join_planes(planes: list[PlaneModel], n_st: np.ndarray) -> PlaneModel:
     return PlaneModel(planes[0].plane, free_of_full, full_of_free, mass, stiffness,
                       asm.lower_banded(mass), asm.lower_banded(stiffness),
                       np.concatenate([p.design_full for p in planes]), loads)
-
-
-def line_support_x(model: OverlapModel) -> np.ndarray:
-    """World x of the line's supports [m], shape (spans.count + 1,)."""
-    spec = model.spec
-    return spec.spans.length_m * np.arange(spec.spans.count + 1, dtype=float)
-
-
-OverlapModel.line_support_x = property(line_support_x)
