@@ -186,15 +186,10 @@ def test_quasi_static_wire_shares(quasi_static):
 
 
 # ---------------------------------------------------------------- away from the overlap
-def test_two_lengths_agree_with_one_away_from_overlap_and_anchors():
-    """300 km/h: over the spans at least two spans from the overlap (supports 9-12) and
-    from the anchors, the two-length line's EN 50317 mean and sigma against the
-    one-length ln5's. Before the overlap (spans 3-7) both agree within 1 % (the same
-    wires until the pantograph reaches the overlap). After it (spans 15-18) the mean
-    agrees within 1 %; sigma is 2.0 % lower on the two-length line, outside the 1 % band
-    (the pantograph still rings from the incoming wire's touch-down, ~190 N at 540 m,
-    and the second length's waves reflect at its anchor at 486 m): asserted at what it
-    is, so that a change shows."""
+@pytest.fixture(scope="module")
+def one_and_two_lengths():
+    """EN 50317 statistics at 300 km/h before (spans 3-7) and after (spans 15-18) the
+    overlap (supports 9-12), on ln5_overlap and on the one-length ln5 of the same extent."""
     base = ["run.length_m=940.0", "analysis.window_m=[108.0, 990.0]",
             "output.plots=false"]
     two = run_scenario(load_scenario("ln5_overlap", base))
@@ -202,20 +197,39 @@ def test_two_lengths_agree_with_one_away_from_overlap_and_anchors():
                                                            "catenary.spans=20"]))
     assert two.status == one.status == "ok"
     stats = {}
-    for window in ((108.0, 378.0), (756.0, 972.0)):
+    for window in (BEFORE, AFTER):
         for name, res in (("two", two), ("one", one)):
             s = res.series.pantographs[0]
             stats[name, window], _ = contact_statistics(
                 res.series.t_s, s.x_m, s.force_raw_N, AnalysisWindow(*window),
                 FilterSpec(20.0, 4))
-    before, after = (108.0, 378.0), (756.0, 972.0)
-    for w in (before, after):
+    return stats
+
+
+BEFORE, AFTER = (108.0, 378.0), (756.0, 972.0)
+
+
+def test_two_lengths_agree_with_one_away_from_overlap_and_anchors(one_and_two_lengths):
+    """Over the spans at least two spans from the overlap and from the anchors: before the
+    overlap Fm and sigma within 1 % (the same wires until the pantograph reaches it),
+    after it Fm within 1 %."""
+    stats = one_and_two_lengths
+    for w in (BEFORE, AFTER):
         assert stats["two", w].mean_force_N == pytest.approx(stats["one", w].mean_force_N,
                                                              rel=0.01)
-    assert stats["two", before].std_force_N == pytest.approx(
-        stats["one", before].std_force_N, rel=0.01)
-    ratio = stats["two", after].std_force_N / stats["one", after].std_force_N
-    assert ratio == pytest.approx(0.980, abs=0.005)  # reported: outside the 1 % band
+    assert stats["two", BEFORE].std_force_N == pytest.approx(
+        stats["one", BEFORE].std_force_N, rel=0.01)
+
+
+@pytest.mark.xfail(strict=True, reason="open: sigma after the overlap is 2.0 % below the "
+                   "one-length line (the pantograph still rings from the incoming wire's "
+                   "touch-down, ~190 N at 540 m; the second length's waves reflect at its "
+                   "anchor at 486 m); see docs/guide/overlaps.md")
+def test_sigma_after_the_overlap_agrees_with_one_length(one_and_two_lengths):
+    """The issue's band: sigma after the overlap within 1 % of the one-length line's."""
+    stats = one_and_two_lengths
+    assert stats["two", AFTER].std_force_N == pytest.approx(
+        stats["one", AFTER].std_force_N, rel=0.01)
 
 
 def test_contact_wire_dofs_are_per_length():
