@@ -1,6 +1,7 @@
 """The `pancat` command: parses, calls the package, prints. No physics here.
 
     pancat run SCENARIO.toml --out DIR [--set key=value ...] [--rerun FILE.rrd]
+    pancat run --from DIR/summary.json --out DIR2 [--accept-version-mismatch]
     pancat study pombo2009 --out DIR [--rerun FILE.rrd]
     pancat validate en50318 --out DIR [--strict] [--set run.dt_s=5e-4]
     pancat wind SCENARIO.toml --out DIR
@@ -12,10 +13,14 @@ traceback, nothing written); 3 the physics stopped the run (run: diverged or dew
 results kept; study, validate: a case diverged; sweep: a case failed for another reason
 — diverged or dewired cases are results there); 130 interrupted (Ctrl-C; a run keeps
 what it computed, status "interrupted").
+
+Every command takes ``-v``/``--verbose`` (repeat for debug) and ``-q``/``--quiet`` (no
+progress bar, errors only) for the package's log (`pancat.log`).
 """
 
 from __future__ import annotations
 
+import enum
 import json
 import sys
 
@@ -24,23 +29,65 @@ import typer
 from pancat import __version__
 from pancat.errors import InputError
 
+# rich_markup_mode=None: help texts are printed as written (with rich markup, the unit
+# "[m]" of a help text would be read as a style tag and vanish)
 app = typer.Typer(add_completion=False, no_args_is_help=True, help=__doc__,
-                  pretty_exceptions_enable=False)
-model_app = typer.Typer(no_args_is_help=True, help="Pantograph model tools.")
+                  pretty_exceptions_enable=False, rich_markup_mode=None)
+model_app = typer.Typer(no_args_is_help=True, help="Pantograph model tools.",
+                        rich_markup_mode=None)
 app.add_typer(model_app, name="model")
+
+
+class Study(enum.StrEnum):
+    """Packaged studies (`pancat.studies`)."""
+
+    pombo2009 = "pombo2009"
+    imperfect_line = "imperfect_line"
+    curve = "curve"
+
+
+class Validation(enum.StrEnum):
+    """Packaged validations (`pancat.validation`)."""
+
+    en50318 = "en50318"
+
+
+class Orientation(enum.StrEnum):
+    """Which way the pantograph's knee points (`pancat.config.PantographSection`)."""
+
+    knee_leading = "knee_leading"
+    knee_trailing = "knee_trailing"
+
 
 _OUT = typer.Option(..., "--out", help="Output folder (created; a previous run folder is "
                                         "replaced whole).")
-_QUIET = typer.Option(False, "--quiet", "-q", help="No progress bar, only the result.")
+_QUIET = typer.Option(False, "--quiet", "-q", help="No progress bar; log errors only.")
+_VERBOSE = typer.Option(0, "--verbose", "-v", count=True,
+                        help="Log more: -v info, -vv debug (on stderr).")
 _SET = typer.Option([], "--set", help="Override a scenario key: --set run.speed_kmh=250.")
 _RERUN = typer.Option(None, "--rerun", help="Also write a rerun recording (.rrd).")
 
 
+def _logging(verbose: int, quiet: bool) -> None:
+    """Configure the package log (`pancat.log`) from -v/--verbose and -q/--quiet."""
+    from pancat.log import configure_logging
+
+    configure_logging(-1 if quiet else verbose)
+
+
 @app.callback(invoke_without_command=True)
-def _root(version: bool = typer.Option(False, "--version", help="Print the version.")) -> None:
+def _root(version: bool = typer.Option(False, "--version", help="Print the version."),
+          verbose: int = _VERBOSE, quiet: bool = _QUIET) -> None:
     if version:
         typer.echo(f"pancat {__version__}")
         raise typer.Exit(0)
+    _logging(verbose, quiet)
+
+
+def _command_logging(verbose: int, quiet: bool) -> None:
+    """A command's own -v/-q; given after the command, they override the root's."""
+    if verbose or quiet:
+        _logging(verbose, quiet)
 
 
 def _warn(lines: list[str]) -> None:
@@ -49,19 +96,44 @@ def _warn(lines: list[str]) -> None:
 
 
 @app.command()
-def run(scenario: str = typer.Argument(..., help="Scenario file or packaged name."),
-        out: str = _OUT, set_: list[str] = _SET, rerun: str | None = _RERUN,
+def run(scenario: str | None = typer.Argument(None, help="Scenario file or packaged name "
+                                                        "(not with --from)."),
+        out: str | None = typer.Option(None, "--out", help="Output folder (required; "
+                                                           "created; a previous run folder "
+                                                           "is replaced whole)."),
+        set_: list[str] = _SET, rerun: str | None = _RERUN,
         csv: bool = typer.Option(False, "--csv", help="Also write the time series as CSV."),
-        quiet: bool = _QUIET) -> None:
+        from_: str | None = typer.Option(
+            None, "--from", help="Rerun exactly what produced this summary.json (or run "
+                                 "folder): its resolved scenario, seeds, wind synthesis "
+                                 "length and compute path."),
+        accept_version_mismatch: bool = typer.Option(
+            False, "--accept-version-mismatch", help="With --from: run although the summary "
+                                                     "was made by another pancat version or "
+                                                     "other sources (or input files changed)."),
+        verbose: int = _VERBOSE, quiet: bool = _QUIET) -> None:
     """Run one scenario; write summary.json, time series and plots to --out.
 
     Exit 0 done, 2 bad input, 3 diverged or dewired (results kept), 130 interrupted
     (partial results kept).
     """
-    from pancat.cli_support import run_one
     from pancat.exit_codes import run_exit_code
+    from pancat.runs import rerun_from, run_one
 
-    summary = run_one(scenario, out, set_, rerun, csv=csv, quiet=quiet, warn=_warn)
+    _command_logging(verbose, quiet)
+    if scenario is None and from_ is None:
+        raise InputError("SCENARIO", None, "Missing argument: give a scenario file or a "
+                         "packaged name (or --from SUMMARY.json)")
+    if out is None:
+        raise InputError("--out", None, "Missing option: give the output folder")
+    if from_ is not None:
+        if scenario is not None or set_ or csv:
+            raise InputError("--from", from_, "reruns the recorded scenario as it was: give "
+                             "no SCENARIO, --set or --csv with it")
+        summary = rerun_from(from_, out, rerun, quiet=quiet,
+                             accept_version_mismatch=accept_version_mismatch, warn=_warn)
+    else:
+        summary = run_one(scenario, out, set_, rerun, csv=csv, quiet=quiet, warn=_warn)
     typer.echo(_summary_line(summary))
     code = run_exit_code(summary)
     if code:
@@ -69,10 +141,10 @@ def run(scenario: str = typer.Argument(..., help="Scenario file or packaged name
 
 
 @app.command()
-def study(name: str = typer.Argument(..., help="Study name: pombo2009, imperfect_line or curve."),
+def study(name: Study = typer.Argument(..., help="Study name."),
           out: str = _OUT, rerun: str | None = _RERUN, set_: list[str] = _SET,
           sway: bool = typer.Option(False, "--sway", help="Add the carbody-sway case (e)."),
-          quiet: bool = _QUIET) -> None:
+          verbose: int = _VERBOSE, quiet: bool = _QUIET) -> None:
     """Run a packaged study: its cases, figures and statistics table.
 
     Exit 0 done, 2 bad input, 3 a case diverged, 130 interrupted.
@@ -81,9 +153,10 @@ def study(name: str = typer.Argument(..., help="Study name: pombo2009, imperfect
     from pancat.outputs import check_output_dir, check_output_file
     from pancat.studies import run_study
 
+    _command_logging(verbose, quiet)
     folder = check_output_dir(out)
     rrd = None if rerun is None else check_output_file(rerun, "--rerun", ".rrd")
-    result = run_study(name, folder, rerun=rrd, overrides=set_, sway=sway, quiet=quiet,
+    result = run_study(name.value, folder, rerun=rrd, overrides=set_, sway=sway, quiet=quiet,
                        warn=_warn)
     typer.echo(result.table_markdown)
     typer.echo(f"figures and table in {out}")
@@ -93,14 +166,14 @@ def study(name: str = typer.Argument(..., help="Study name: pombo2009, imperfect
 
 
 @app.command()
-def validate(name: str = typer.Argument(..., help="Validation name: en50318."),
+def validate(name: Validation = typer.Argument(..., help="Validation name."),
              out: str = _OUT,
              strict: bool = typer.Option(False, "--strict", help="Exit 1 if a band is missed."),
              set_: list[str] = typer.Option(
                  [], "--set", help="Numerical setting only, at or finer than the validated "
                                    "ones: --set run.dt_s=5e-4, catenary.element_size_m, "
                                    "output.*."),
-             quiet: bool = _QUIET) -> None:
+             verbose: int = _VERBOSE, quiet: bool = _QUIET) -> None:
     """Validate against a standard's reference model and acceptance bands.
 
     Exit 0 done, 1 a band missed (--strict), 2 bad input (also settings outside the
@@ -110,11 +183,12 @@ def validate(name: str = typer.Argument(..., help="Validation name: en50318."),
     from pancat.outputs import check_output_dir
     from pancat.validation import run_validation
 
+    _command_logging(verbose, quiet)
     folder = check_output_dir(out)
-    report = run_validation(name, folder, quiet=quiet, overrides=set_)
+    report = run_validation(name.value, folder, quiet=quiet, overrides=set_)
     typer.echo(report.table())
     failed = [c for c in report.checks if not c.passed]
-    typer.echo(f"{name}: {len(report.checks) - len(failed)}/{len(report.checks)} quantities "
+    typer.echo(f"{name.value}: {len(report.checks) - len(failed)}/{len(report.checks)} quantities "
                f"in band; report in {out}")
     code = cases_exit_code(report.summaries)
     if code:
@@ -125,11 +199,13 @@ def validate(name: str = typer.Argument(..., help="Validation name: en50318."),
 
 @app.command()
 def wind(scenario: str = typer.Argument(..., help="Scenario file or packaged name."),
-         out: str = _OUT, set_: list[str] = _SET, quiet: bool = _QUIET) -> None:
+         out: str = _OUT, set_: list[str] = _SET, verbose: int = _VERBOSE,
+         quiet: bool = _QUIET) -> None:
     """Generate the scenario's wind field and report its statistics against the targets."""
     from pancat.cli_support import wind_report
     from pancat.outputs import check_output_dir
 
+    _command_logging(verbose, quiet)
     report = wind_report(scenario, check_output_dir(out), set_, quiet=quiet)
     typer.echo(report)
 
@@ -138,8 +214,9 @@ def wind(scenario: str = typer.Argument(..., help="Scenario file or packaged nam
 def sweep(sweep_file: str = typer.Argument(..., help="Sweep file or packaged sweep name."),
           out: str = _OUT,
           scheduler: str | None = typer.Option(
-              None, "--scheduler", help="Address of a running Dask scheduler (default: a "
-                                        "local cluster). tls:// uses Dask's TLS settings "
+              None, "--scheduler", help="Address of a running Dask scheduler (default: "
+                                        "$DASK_SCHEDULER_ADDRESS if set, else a local "
+                                        "cluster). tls:// uses Dask's TLS settings "
                                         "or --tls-*; a plain tcp:// address off this "
                                         "machine's loopback needs --allow-insecure-tcp."),
           workers: int | None = typer.Option(None, "--workers",
@@ -161,7 +238,7 @@ def sweep(sweep_file: str = typer.Argument(..., help="Sweep file or packaged swe
                                               help="Client certificate (PEM) for tls://."),
           tls_key: str | None = typer.Option(None, "--tls-key",
                                              help="Client private key (PEM) for tls://."),
-          quiet: bool = _QUIET) -> None:
+          verbose: int = _VERBOSE, quiet: bool = _QUIET) -> None:
     """Service limits over train speed x wind speed: cases on Dask, envelope tables, plot.
 
     Exit 0 every case recorded (diverged or dewired cases are results), 2 bad input,
@@ -170,8 +247,11 @@ def sweep(sweep_file: str = typer.Argument(..., help="Sweep file or packaged swe
     from pancat.exit_codes import INTERRUPTED, PHYSICS_STOPPED
     from pancat.outputs import check_output_dir
     from pancat.sweep import run_sweep
+    from pancat.sweep.execution import scheduler_from_env
     from pancat.sweep.security import scheduler_security
 
+    _command_logging(verbose, quiet)
+    scheduler = scheduler_from_env(scheduler)
     folder = check_output_dir(out)
     security = scheduler_security(scheduler, allow_insecure_tcp, tls_ca_file, tls_cert,
                                   tls_key)
@@ -194,7 +274,8 @@ def sweep(sweep_file: str = typer.Argument(..., help="Sweep file or packaged swe
 
 @model_app.command("check")
 def model_check(model: str = typer.Argument(..., help="MJCF file or shipped name."),
-                orientation: str = typer.Option("knee_leading", help="knee_leading|trailing"),
+                orientation: Orientation = typer.Option(Orientation.knee_leading,
+                                                        help="Which way the knee points."),
                 height: float | None = typer.Option(None, "--height",
                                                     help="Working height [m]."),
                 out: str | None = typer.Option(None, "--out", help="Also write the static "
@@ -208,14 +289,11 @@ def model_check(model: str = typer.Argument(..., help="MJCF file or shipped name
     from pancat.outputs import check_output_dir
     from pancat.pantograph.check import check_model, format_check, write_characteristics
 
-    if orientation not in ("knee_leading", "knee_trailing"):
-        raise InputError("--orientation", None, f"must be knee_leading or knee_trailing, "
-                                                f"got {orientation!r}")
     folder = None if out is None else check_output_dir(out)
-    rep = check_model(model, orientation=orientation, working_height_m=height)
+    rep = check_model(model, orientation=orientation.value, working_height_m=height)
     typer.echo(format_check(rep))
     if folder is not None:
-        write_characteristics(model, folder, orientation=orientation)
+        write_characteristics(model, folder, orientation=orientation.value)
         typer.echo(f"static curve and receptance in {out}")
     if strict and not rep["ok"]:
         raise typer.Exit(CRITERIA_FAILED)
@@ -234,9 +312,11 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code (`pancat.exit_codes`)."""
     from pancat.errors import one_line
     from pancat.outputs import set_mujoco_log
+    from pancat.provenance import set_command_line
     from wind.errors import WindInputError
 
     set_mujoco_log(None)  # MuJoCo's log goes into a run folder (FileRecorder) or nowhere
+    set_command_line(list(sys.argv[1:] if argv is None else argv))
     try:
         code = app(args=argv, prog_name="pancat", standalone_mode=False)
     except (InputError, WindInputError) as exc:

@@ -1,89 +1,17 @@
 """What the CLI commands do, as plain functions (the CLI only parses and prints).
 
-`run_one` runs a scenario into a folder with a progress bar and an optional rerun
-recording; `progress_bar` is the one progress display of every long command.
+`wind_report` is ``pancat wind``; running scenarios (``pancat run``, progress bars,
+recordings, ``--from``) lives in `pancat.runs`, which the studies and the validation use.
 """
 
 from __future__ import annotations
 
 import json
-from collections.abc import Callable, Sequence
-from contextlib import contextmanager
+from collections.abc import Sequence
 from pathlib import Path
 
 from pancat.config import load_scenario
 from pancat.errors import InputError
-
-
-@contextmanager
-def progress_bar(label: str, total_s: float, quiet: bool = False):
-    """A tqdm bar over simulated time with ETA; yields a `progress(fraction, t)` callable.
-
-    The bar appears at the first update, i.e. once the run is set up and checked, so an
-    input error is printed alone.
-    """
-    if quiet:
-        yield None
-        return
-    from tqdm import tqdm
-
-    bars: list = []
-
-    def update(fraction: float, t: float) -> None:
-        if not bars:
-            bars.append(tqdm(total=round(total_s, 3), desc=label, unit="sim s", leave=True,
-                             bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f}"
-                                        " sim s [{elapsed}<{remaining}]"))
-        bar = bars[0]
-        bar.update(max(round(fraction * total_s, 3) - bar.n, 0.0))
-
-    try:
-        yield update
-    finally:
-        for bar in bars:
-            bar.close()
-
-
-def rerun_recorder_for(scenario, path: Path):
-    """A `RerunRecorder` at the scenario's display rate and magnification."""
-    from pancat.recorders.rerun_recorder import RerunRecorder
-
-    out = scenario.output
-    return RerunRecorder(path, display_rate_hz=out.display_rate_hz,
-                         magnification=out.deflection_magnification,
-                         application_id=f"pancat {Path(str(scenario.source)).stem}")
-
-
-def run_one(scenario_name: str | Path, out_dir: str | Path, overrides: Sequence[str] = (),
-            rerun: str | Path | None = None, csv: bool = False, quiet: bool = False,
-            label: str | None = None, warn: Callable[[list[str]], None] | None = None) -> dict:
-    """Load (strictly), check, run and write one scenario; returns its summary.
-
-    The output folder and recording are checked, the scenario loaded and checked against
-    the files it names (`pancat.prerun.check_scenario`) before anything is built;
-    `warn` receives the numerical-health warning lines (settings outside what the
-    convergence studies cover).
-
-    Raises:
-        InputError: bad scenario, option or destination, before anything is simulated.
-    """
-    from pancat.outputs import check_output_dir, check_output_file
-    from pancat.prerun import check_scenario
-    from pancat.simulation import run_scenario
-
-    out = check_output_dir(out_dir, "--out", run_folder=True)
-    rrd = None if rerun is None else check_output_file(rerun, "--rerun", ".rrd")
-    extra = ["output.timeseries=\"both\""] if csv else []
-    scenario = load_scenario(scenario_name, [*overrides, *extra])
-    health = check_scenario(scenario)
-    if warn is not None:
-        warn(health.warning_lines(scenario.source))
-    recorders = [rerun_recorder_for(scenario, rrd)] if rrd is not None else []
-    duration = scenario.run.length_m / scenario.run.speed_ms
-    with progress_bar(label or Path(str(scenario.source)).stem, duration, quiet) as progress:
-        result = run_scenario(scenario, out_dir=out, recorders=recorders,
-                              progress=progress)
-    return result.summary
 
 
 def write_json(path: Path, data: dict) -> Path:

@@ -20,6 +20,7 @@ import functools
 import hashlib
 import subprocess
 from pathlib import Path
+from typing import Any
 
 from pancat import __version__
 
@@ -91,3 +92,168 @@ def describe(identity: dict) -> str:
         dirty = ", dirty" if identity.get("git_dirty") else ""
         return f"{identity['version']} ({identity['git_commit'][:7]}{dirty})"
     return f"{identity.get('version')} (sources {str(identity.get('source_sha256'))[:8]})"
+
+
+# ------------------------------------------------------------------ what made a run
+PROVENANCE_KEY = "provenance"
+"""Key of the provenance block in ``summary.json``, a sweep record and the Parquet
+schema metadata (``pancat.provenance``)."""
+_LIBRARIES = ("numpy", "scipy", "mujoco", "numba", "pyarrow", "dask")
+_command_line: list[str] | None = None
+
+
+def set_command_line(argv: list[str] | None) -> None:
+    """Record the command that runs in this process (the CLI calls it with its argv)."""
+    global _command_line
+    _command_line = None if argv is None else ["pancat", *argv]
+
+
+def command_line() -> list[str]:
+    """The ``pancat ...`` command of this process, or ``sys.argv`` for a script."""
+    import sys
+
+    return list(_command_line) if _command_line is not None else list(sys.argv)
+
+
+@functools.cache
+def environment() -> dict[str, str | None]:
+    """Versions of Python and the libraries that compute a run (None: not installed)."""
+    import importlib.metadata
+    import platform
+
+    out: dict[str, str | None] = {"python": platform.python_version(),
+                                  "platform": platform.platform()}
+    for name in _LIBRARIES:
+        try:
+            out[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            out[name] = None
+    return out
+
+
+def resolved_scenario(scenario: object) -> dict:
+    """The scenario as a plain mapping with every default filled in (JSON-ready).
+
+    Loading it back with `pancat.strict.from_mapping` (`scenario_from_record`) gives an
+    equal `Scenario`. ``source`` is made absolute, so the record does not depend on the
+    working directory.
+    """
+    import dataclasses
+
+    data = _plain(dataclasses.asdict(scenario))  # type: ignore[call-overload]
+    if data.get("source"):
+        data["source"] = str(Path(data["source"]).resolve())
+    return data
+
+
+def scenario_from_record(data: dict[str, Any], source: str | None = None) -> Any:
+    """The `Scenario` of a `resolved_scenario` record (strictly loaded again).
+
+    Keys whose value is None are left out (None is each such field's default, and the
+    file format has no null), so the loader fills them in as it did for the run.
+
+    Raises:
+        InputError: the record no longer loads (naming `source` and the dotted field).
+    """
+    from pancat.config import Scenario
+    from pancat.strict import from_mapping
+
+    clean = _without_none(data)
+    return from_mapping(Scenario, clean, source=clean.get("source") or source)
+
+
+def _without_none(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _without_none(v) for k, v in value.items() if v is not None}
+    if isinstance(value, list):
+        return [_without_none(v) for v in value]
+    return value
+
+
+def _plain(value: object) -> object:
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    return value
+
+
+def scenario_input_files(scenario: object) -> list[tuple[str, Path]]:
+    """The files a scenario reaches: (role, path) of its file, catenary file, pantograph
+    MJCF files and, with wind on the pantograph, its force files.
+
+    Raises:
+        InputError: a named file that does not exist.
+    """
+    from pancat.pantograph.loading import resolve_model_path
+    from pancat.prerun import force_files_folder
+    from pancat.resources import data_dir, resolve_named_file
+    from wind.force_files import TABLE4_FILES
+
+    sc: Any = scenario
+    files = [("scenario", Path(sc.source))] if sc.source else []
+    files.append(("catenary", resolve_named_file(sc.catenary.name, data_dir("catenaries"),
+                                                 ".toml", "catenary")))
+    files += [("pantograph model", resolve_model_path(p.model)) for p in sc.pantographs]
+    if sc.wind.on_pantograph and sc.wind.force_files is not None:
+        folder = force_files_folder(sc)
+        files += [("force file", folder / n) for n in TABLE4_FILES.values()
+                  if (folder / n).is_file()]
+    return files
+
+
+def file_sha256(path: Path) -> str:
+    """sha256 of a file's bytes (hex)."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def default_wind_synthesis_s(scenario: object) -> float | None:
+    """Length [s] of the wind field a run of `scenario` synthesises by itself (the run's
+    duration plus the wind coupling's margin), or None without generated wind."""
+    sc: Any = scenario
+    if not sc.wind.any_on or (sc.wind.force_files is not None and not sc.wind.on_catenary):
+        return None
+    from pancat.coupling.wind_coupling import DURATION_MARGIN_S, run_duration_s
+
+    return float(run_duration_s(sc) + DURATION_MARGIN_S)
+
+
+def run_provenance(scenario: object, wind_synthesis_s: float | None = None,
+                   compute_path: str | None = None) -> dict[str, Any]:
+    """How a run was made: the block ``summary["provenance"]`` (JSON-ready).
+
+    Args:
+        scenario: the `Scenario` as run (after ``--set``), or None when unknown.
+        wind_synthesis_s: length [s] of the wind field the run's field was cut from (a
+            sweep shares one long field among train speeds), or None for the run's own
+            (`default_wind_synthesis_s`).
+        compute_path: "kernel" or "reference" when known (the loop fills it in).
+
+    Returns:
+        {"scenario": resolved scenario (`resolved_scenario`) or None, "seeds": {"wind",
+        "imperfections"}, "wind_synthesis_s": [s] or None, "compute_path", "code":
+        `code_identity()`, "environment": `environment()`, "command_line": `command_line()`,
+        "working_directory", "inputs": {"<role>: <path>": sha256}}.
+    """
+    import os
+
+    sc: Any = scenario
+    out: dict[str, Any] = {"scenario": None, "seeds": {}, "wind_synthesis_s": None,
+                           "compute_path": compute_path, "code": dict(code_identity()),
+                           "environment": dict(environment()),
+                           "command_line": command_line(), "working_directory": os.getcwd(),
+                           "inputs": {}}
+    if sc is None:
+        return out
+    out["scenario"] = resolved_scenario(sc)
+    imp = getattr(sc, "imperfections", None)
+    out["seeds"] = {"wind": sc.wind.seed if sc.wind.any_on else None,
+                    "imperfections": getattr(imp, "seed", None)}
+    out["wind_synthesis_s"] = (default_wind_synthesis_s(sc) if wind_synthesis_s is None
+                               else float(wind_synthesis_s))
+    try:
+        out["inputs"] = {f"{role}: {p.resolve()}": file_sha256(p)
+                         for role, p in scenario_input_files(sc)}
+    except (OSError, ValueError):  # a file gone since the run was checked: no hash
+        out["inputs"] = {}
+    return out

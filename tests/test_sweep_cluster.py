@@ -5,6 +5,8 @@ The sweep machinery only, with the closed-form `synthetic_runner` (no simulation
 
 from __future__ import annotations
 
+import json
+
 import dask
 import pytest
 from distributed import LocalCluster
@@ -61,3 +63,64 @@ def test_calm_repeats_are_copied_and_resume_copies_only_what_is_missing(cluster,
     again = run_sweep(sweep, tmp_path / "out", **kw)
     assert again.computed == [] and again.copied == ["v200-w0-tu0.15-d90-s12"]
     assert again.records["v200-w0-tu0.15-d90-s12"]["seed"] == 12
+
+
+def _cluster_pids(cluster) -> set[int]:
+    import os
+
+    from distributed import Client
+
+    with Client(cluster) as client:
+        return set(client.run(os.getpid).values())
+
+
+def _record_pids(res) -> set[int]:
+    return {int(r["worker"].rsplit(":", 1)[1]) for r in res.records.values()}
+
+
+def test_a_client_or_a_cluster_object_plugs_in(cluster, tmp_path):
+    from distributed import Client
+
+    with Client(cluster) as client:  # e.g. a client of a dask-jobqueue cluster
+        res = run_sweep(DEMO, tmp_path / "client", scheduler=client, progress=False,
+                        runner=synthetic_runner)
+        assert client.status == "running"  # the caller's client is left open
+    assert not res.failed and _record_pids(res) <= _cluster_pids(cluster)
+    res = run_sweep(DEMO, tmp_path / "cluster", scheduler=cluster, progress=False,
+                    runner=synthetic_runner)  # a cluster object (anything with an address)
+    assert not res.failed and _record_pids(res) <= _cluster_pids(cluster)
+    assert len(cluster.scheduler_info["workers"]) == 2  # the cluster stays up
+
+
+def test_dask_scheduler_address_is_honoured_and_the_dashboard_printed(cluster, tmp_path,
+                                                                      monkeypatch, capsys):
+    from pancat.sweep.execution import scheduler_from_env
+
+    monkeypatch.setenv("DASK_SCHEDULER_ADDRESS", cluster.scheduler_address)
+    assert scheduler_from_env(None) == cluster.scheduler_address
+    assert scheduler_from_env("tcp://other:8786") == "tcp://other:8786"  # given wins
+    res = run_sweep(DEMO, tmp_path / "env", progress=True, runner=synthetic_runner)
+    assert not res.failed and _record_pids(res) <= _cluster_pids(cluster)
+    err = capsys.readouterr().err
+    assert f"pancat: Dask dashboard at {cluster.dashboard_link}" in err
+    monkeypatch.setenv("DASK_SCHEDULER_ADDRESS", "  ")
+    assert scheduler_from_env(None) is None  # blank: a local cluster
+
+
+def test_sweep_records_carry_their_provenance(cluster, tmp_path):
+    from pancat.provenance import code_identity
+
+    res = run_sweep(DEMO, tmp_path / "out", scheduler=cluster, progress=False,
+                    runner=synthetic_runner)
+    cases = {c.case_id: c for c in res.spec.cases}
+    for case_id, rec in res.records.items():
+        prov = json.loads((tmp_path / "out" / "cases" / f"{case_id}.json").read_text()
+                          )["provenance"]
+        sc = prov["scenario"]
+        v, u, _, _ = cases[case_id].point
+        assert sc["run"]["speed_kmh"] == v and sc["wind"]["speed_ms"] == u
+        assert prov["seeds"]["wind"] == cases[case_id].seed  # the wind is on, also calm
+        assert prov["wind_synthesis_s"] == rec["wind_field_duration_s"] or (
+            rec["wind_field_duration_s"] is None)
+        assert prov["code"] == code_identity()
+        assert prov["command_line"] == rec["provenance"]["command_line"]

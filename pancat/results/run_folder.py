@@ -3,6 +3,11 @@
 ``summary.json`` (the output contract, always), ``timeseries.parquet`` (`parquet=True`),
 ``timeseries.csv`` (`csv=True`), ``contact_force.png`` (`plots=True`, one per pantograph
 after the first: ``contact_force_<name>.png``).
+
+Both ``summary.json`` and the Parquet file carry the provenance block (key
+``provenance``, `pancat.provenance.run_provenance`): the one the run's recorders put into
+the summary (`pancat.recorders.provenance.ProvenanceRecorder`: with the resolved
+scenario), else one with the code, library versions and command line only.
 """
 
 from __future__ import annotations
@@ -19,9 +24,15 @@ def write_run_folder(out_dir: str | Path, series: RunTimeSeries, summary: Mappin
                      csv: bool = False, plots: bool = False,
                      parquet: bool = True) -> list[Path]:
     """Write a run's files into `out_dir` (created); returns the paths written."""
+    from pancat.provenance import PROVENANCE_KEY, run_provenance
+
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    written = [write_parquet(series, out_dir)] if parquet else []
+    if summary.get(PROVENANCE_KEY) is None:
+        summary = {**summary, PROVENANCE_KEY: run_provenance(None, None,
+                                                             summary.get("compute_path"))}
+    prov = summary[PROVENANCE_KEY]
+    written = [write_parquet(series, out_dir, prov)] if parquet else []
     if csv:
         written.append(write_csv(series, out_dir))
     if plots and series.t_s.size > 1:

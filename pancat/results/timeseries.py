@@ -3,14 +3,19 @@
 File layout (one wide table, one row per recorded sample): the column ``t_s`` and, for
 each pantograph named ``<name>``, the columns ``<name>/<channel>`` for every channel of
 `CHANNELS` (units in the names). The Parquet schema metadata keeps the pantograph order
-(key ``pancat.pantographs``); a CSV is read back in column order.
+(key ``pancat.pantographs``) and, when given, how the run was made (key
+``pancat.provenance``, JSON: `pancat.provenance.run_provenance`); every field carries its
+unit as field metadata (``{"unit": "N"}``, `UNITS`; `parquet_units` reads them back). A
+CSV is read back in column order.
 """
 
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -25,10 +30,17 @@ CHANNELS: tuple[str, ...] = (
     "wire_uplift_m",  # contact wire uplift at the pantograph (from its static height) [m]
     "wind_m_per_s",  # lateral wind velocity seen by the pantograph [m/s]
 )
+UNITS: dict[str, str] = {
+    "t_s": "s", "x_m": "m", "force_raw_N": "N", "force_filtered_N": "N",
+    "strip_height_m": "m", "contact_offset_m": "m", "wire_uplift_m": "m",
+    "wind_m_per_s": "m/s",
+}
+"""Unit of the time column and of each channel (SI; also the suffix of its name)."""
 TIME_COLUMN = "t_s"
 PARQUET_FILE = "timeseries.parquet"
 CSV_FILE = "timeseries.csv"
 _META_KEY = b"pancat.pantographs"
+PROVENANCE_META_KEY = b"pancat.provenance"
 
 
 @dataclass
@@ -108,19 +120,54 @@ class RunTimeSeries:
         return cls(np.asarray(cols[TIME_COLUMN], float), pans)
 
 
-def write_parquet(series: RunTimeSeries, path: str | Path) -> Path:
-    """Write the series to a Parquet file (a folder gets `timeseries.parquet`)."""
+def write_parquet(series: RunTimeSeries, path: str | Path,
+                  provenance: Mapping[str, Any] | None = None) -> Path:
+    """Write the series to a Parquet file (a folder gets `timeseries.parquet`).
+
+    Args:
+        series: the time series.
+        path: the file or its folder.
+        provenance: how the run was made (`pancat.provenance.run_provenance`), stored as
+            JSON under the schema metadata key ``pancat.provenance``; None: not stored.
+    """
     import pyarrow as pa
     import pyarrow.parquet as pq
 
     path = _file_in(path, PARQUET_FILE)
-    table = pa.table(series.columns())
+    cols = series.columns()
+    fields = [pa.field(name, pa.float64(), metadata={"unit": _unit(name)}) for name in cols]
     meta = {_META_KEY: json.dumps([p.name for p in series.pantographs]).encode()}
-    table = table.replace_schema_metadata({**(table.schema.metadata or {}), **meta})
+    if provenance is not None:
+        from pancat.results.summary import json_ready
+
+        meta[PROVENANCE_META_KEY] = json.dumps(json_ready(provenance),
+                                               allow_nan=False).encode()
+    table = pa.table(list(cols.values()), schema=pa.schema(fields, metadata=meta))
     tmp = path.with_name(f".{path.name}.tmp")
     pq.write_table(table, tmp)
     tmp.replace(path)
     return path
+
+
+def _unit(column: str) -> str:
+    return UNITS[column.rsplit("/", 1)[-1]]
+
+
+def parquet_units(path: str | Path) -> dict[str, str]:
+    """Column -> unit, read from the fields' metadata of a file written by `write_parquet`."""
+    import pyarrow.parquet as pq
+
+    schema = pq.read_schema(_file_in(path, PARQUET_FILE, create=False))
+    return {f.name: (f.metadata or {}).get(b"unit", b"").decode() for f in schema}
+
+
+def parquet_provenance(path: str | Path) -> dict[str, Any] | None:
+    """The provenance block stored by `write_parquet`, or None."""
+    import pyarrow.parquet as pq
+
+    raw = (pq.read_schema(_file_in(path, PARQUET_FILE, create=False)).metadata
+           or {}).get(PROVENANCE_META_KEY)
+    return None if raw is None else json.loads(raw)
 
 
 def read_parquet(path: str | Path) -> RunTimeSeries:

@@ -47,7 +47,8 @@ def run_curve(out_dir: str | Path, rerun: str | Path | None = None,
     Raises:
         InputError: a bad override or scenario, before any case is simulated.
     """
-    from pancat.cli_support import progress_bar, rerun_recorder_for
+    from pancat.recorders.provenance import ProvenanceRecorder
+    from pancat.runs import progress_bar, rerun_recorder_for
     from pancat.simulation import run_scenario
 
     if size not in ("full", "small"):
@@ -59,7 +60,9 @@ def run_curve(out_dir: str | Path, rerun: str | Path | None = None,
                  for c in letters}
     result, series = StudyResult(), {}
     for c, sc in scenarios.items():
-        recs = [rerun_recorder_for(sc, Path(rerun))] if rerun is not None and c == "d" else []
+        recs: list = [ProvenanceRecorder(sc)]
+        if rerun is not None and c == "d":
+            recs.append(rerun_recorder_for(sc, Path(rerun)))
         label = f"({c}) {CASES[c][0]}"
         with progress_bar(label, sc.run.length_m / sc.run.speed_ms, quiet) as progress:
             run = run_scenario(sc, out_dir=out / f"case_{c}", recorders=recs,

@@ -64,9 +64,10 @@ def run_pombo2009(out_dir: str | Path, rerun: str | Path | None = None,
         InputError: a bad override or scenario, before any case is simulated.
         KeyboardInterrupt: a case was interrupted (its partial results are kept).
     """
-    from pancat.cli_support import progress_bar, rerun_recorder_for
     from pancat.exit_codes import status_kind
     from pancat.prerun import check_scenario
+    from pancat.recorders.provenance import ProvenanceRecorder
+    from pancat.runs import progress_bar, rerun_recorder_for
     from pancat.simulation import run_scenario
 
     out = Path(out_dir)
@@ -78,7 +79,7 @@ def run_pombo2009(out_dir: str | Path, rerun: str | Path | None = None,
             warn(lines)
     result, series = StudyResult(), {}
     for c, sc in scenarios.items():
-        recs = []
+        recs: list = [ProvenanceRecorder(sc)]
         if rerun is not None and c == RECORDED_CASE:
             recs.append(rerun_recorder_for(sc, Path(rerun)))
         label = f"({c}) {CASES[c]}"

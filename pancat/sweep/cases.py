@@ -24,6 +24,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+from pancat.provenance import PROVENANCE_KEY, run_provenance
 from pancat.sweep.spec import SweepCase
 from pancat.sweep.store import STATUS_DONE, STATUS_FAILED
 
@@ -38,13 +39,15 @@ def run_scenario_case(case: SweepCase, out_dir: Path | None):
     worker's caches (`pancat.sweep.cache`); the summary gets the keys
     ``sweep_catenary_cache`` and ``sweep_wind_field`` ("hit", "miss" or "own").
     """
+    from pancat.recorders.provenance import ProvenanceRecorder
     from pancat.simulation import run_scenario
     from pancat.sweep.cache import cached_model, shared_field
 
     scenario = case.scenario
     if scenario.imperfections is not None or scenario.climate is not None:
         # a built line of its own (`pancat.catenary.line`): not the shared ideal model
-        result = run_scenario(scenario, out_dir=out_dir)
+        result = run_scenario(scenario, out_dir=out_dir,
+                              recorders=[ProvenanceRecorder(scenario)])
         result.summary["sweep_catenary_cache"] = "own"
         result.summary["sweep_wind_field"] = "own"
         return result
@@ -53,7 +56,10 @@ def run_scenario_case(case: SweepCase, out_dir: Path | None):
     if case.wind_field_duration_s is not None:
         field, field_hit = shared_field(scenario, model.geometry, case.wind_field_duration_s)
         wind = "hit" if field_hit else "miss"
-    result = run_scenario(scenario, out_dir=out_dir, model=model, wind_field=field)
+    recorders = [ProvenanceRecorder(scenario, case.wind_field_duration_s if field is not None
+                                    else None)]
+    result = run_scenario(scenario, out_dir=out_dir, model=model, wind_field=field,
+                          recorders=recorders)
     result.summary["sweep_catenary_cache"] = "hit" if hit else "miss"
     result.summary["sweep_wind_field"] = wind
     return result
@@ -79,7 +85,9 @@ def execute_case(case: SweepCase, runner: CaseRunner, run_dir: str | None) -> di
 
     Returns:
         The record: `case_fields` plus status ("done" | "failed"), summary (dict | None),
-        error (dict | None), wall_time_s [s], worker, finished_utc.
+        error (dict | None), provenance (`pancat.provenance.run_provenance`, moved out of
+        the summary; the sweep sets its ``command_line``), wall_time_s [s], worker,
+        finished_utc.
     """
     t0 = time.perf_counter()
     record = case_fields(case)
@@ -89,9 +97,13 @@ def execute_case(case: SweepCase, runner: CaseRunner, run_dir: str | None) -> di
         summary = getattr(result, "summary", result)
         if not isinstance(summary, Mapping):
             raise TypeError(f"case runner returned {type(summary).__name__}, not a summary")
-        record.update(status=STATUS_DONE, summary=dict(summary), error=None)
+        summary = dict(summary)
+        record.update(status=STATUS_DONE, summary=summary, error=None,
+                      provenance=summary.pop(PROVENANCE_KEY, None))
     except Exception as exc:  # recorded, the sweep goes on
         record.update(status=STATUS_FAILED, summary=None, error=error_record(exc))
+    if record.get("provenance") is None:  # a failed case, or a runner that records none
+        record["provenance"] = run_provenance(case.scenario, case.wind_field_duration_s)
     record.update(wall_time_s=time.perf_counter() - t0, worker=worker_name(),
                   blas_env={k: os.environ.get(k) for k in BLAS_ENV_KEYS},
                   finished_utc=datetime.now(UTC).isoformat(timespec="seconds"))

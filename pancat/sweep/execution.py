@@ -6,6 +6,12 @@ core), one thread each, with one BLAS/OpenMP thread per worker (``OMP_NUM_THREAD
 they start): a case is a serial time loop, so parallelism is across cases. With
 ``scheduler=ADDRESS`` the cases go to an existing cluster (its workers must be able to
 import pancat); an unreachable address fails with `InputError` within `timeout_s`.
+Without one, the environment variable ``DASK_SCHEDULER_ADDRESS`` (Dask's own convention)
+names the scheduler (`scheduler_from_env`). From Python, `scheduler` may also be a
+connected `distributed.Client` (used as it is, left open) or a cluster object — anything
+with a ``scheduler_address``, e.g. a dask-jobqueue ``SLURMCluster`` or a dask-kubernetes
+``KubeCluster`` (a client is connected to it and closed at the end; the cluster stays
+up). The dashboard's address is logged (`pancat.log`, and printed by the CLI's sweep).
 
 Each finished case's record is written by the client as soon as it arrives
 (`store.write_case`, atomic), so an interrupted sweep (Ctrl-C, a killed client) keeps
@@ -42,12 +48,55 @@ def default_n_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+SCHEDULER_ENV = "DASK_SCHEDULER_ADDRESS"
+"""Environment variable naming the scheduler when none is given (Dask's convention)."""
+
+
+def scheduler_from_env(scheduler: Any = None) -> Any:
+    """`scheduler` if given, else ``$DASK_SCHEDULER_ADDRESS`` if set and not blank, else
+    None (a local cluster)."""
+    if scheduler is not None:
+        return scheduler
+    address = os.environ.get(SCHEDULER_ENV, "").strip()
+    return address or None
+
+
+def is_client(obj: Any) -> bool:
+    """A connected `distributed.Client` (or anything used like one)."""
+    return hasattr(obj, "submit") and hasattr(obj, "gather") and hasattr(obj, "scheduler_info")
+
+
+def is_cluster(obj: Any) -> bool:
+    """A Dask cluster object (LocalCluster, dask-jobqueue, dask-kubernetes ...)."""
+    return not isinstance(obj, str) and hasattr(obj, "scheduler_address")
+
+
+def dashboard_link(client: Any) -> str | None:
+    """The Dask dashboard's address of `client`'s scheduler, or None."""
+    try:
+        link = client.dashboard_link
+    except Exception:  # noqa: BLE001 - no dashboard (bokeh missing, disabled)
+        return None
+    return str(link) if link else None
+
+
+def _announce(client: Any) -> None:
+    from pancat.log import get_logger
+
+    link = dashboard_link(client)
+    if link is not None:
+        get_logger(__name__).info("Dask dashboard at %s", link)
+        client.pancat_dashboard = link
+
+
 @contextmanager
-def dask_client(scheduler: str | None = None, n_workers: int | None = None,
+def dask_client(scheduler: Any = None, n_workers: int | None = None,
                 timeout_s: float = SCHEDULER_TIMEOUT_S, security: Any = None) -> Iterator[Any]:
     """A connected `distributed.Client` (local cluster, or `scheduler`), closed on exit.
 
     Args:
+        scheduler: None (a local cluster), an address, a connected `Client` (yielded as
+            it is and not closed) or a cluster object (a client is connected to it).
         security: a `distributed.Security` for a tls:// scheduler, or None (Dask's
             configuration; `pancat.sweep.security`).
 
@@ -57,12 +106,22 @@ def dask_client(scheduler: str | None = None, n_workers: int | None = None,
     import dask
     from distributed import Client, LocalCluster
 
+    if is_client(scheduler):
+        _announce(scheduler)
+        yield scheduler
+        return
+    if is_cluster(scheduler):
+        with Client(scheduler, timeout=timeout_s) as client:
+            _announce(client)
+            yield client
+        return
     if scheduler is not None:
         try:
             client = Client(scheduler, timeout=timeout_s, security=security)
         except (OSError, ValueError, TimeoutError) as exc:
             raise InputError("--scheduler", scheduler, f"no Dask scheduler reachable within "
                                                        f"{timeout_s:g} s ({exc})") from None
+        _announce(client)
         try:
             yield client
         finally:
@@ -85,6 +144,7 @@ def dask_client(scheduler: str | None = None, n_workers: int | None = None,
                       env=dict(ONE_THREAD_ENV)) as cluster, \
             Client(cluster) as client:
         client.pancat_case_slots = True  # its workers carry CASE_SLOT (run_cases uses it)
+        _announce(client)
         yield client
 
 

@@ -163,12 +163,13 @@ def run_ensemble_cases(cases: Sequence[SweepCase], out_dirs: Sequence[Path | Non
         wind.append("hit" if field_hit else "miss")
     run, _ = _run_ensemble()
     try:
-        results = run(scenarios, out_dirs=list(out_dirs), model=model, wind_fields=fields)
+        results = run(scenarios, out_dirs=list(out_dirs), model=model, wind_fields=fields,
+                      recorders=[_provenance(c, f) for c, f in zip(cases, fields, strict=True)])
     except Exception:  # noqa: BLE001 - the whole ensemble failed: find the member
         if len(cases) == 1:
             raise
-        results = [_alone(run, s, d, model, f) for s, d, f in
-                   zip(scenarios, out_dirs, fields, strict=True)]
+        results = [_alone(run, c, d, model, f) for c, d, f in
+                   zip(cases, out_dirs, fields, strict=True)]
     for r, w in zip(results, wind, strict=True):
         summary = getattr(r, "summary", None)
         if isinstance(summary, dict):
@@ -177,9 +178,18 @@ def run_ensemble_cases(cases: Sequence[SweepCase], out_dirs: Sequence[Path | Non
     return results
 
 
-def _alone(run, scenario, out_dir, model, field):
+def _provenance(case: SweepCase, field) -> list:
+    """The member's recorders: its provenance (`pancat.recorders.provenance`)."""
+    from pancat.recorders.provenance import ProvenanceRecorder
+
+    return [ProvenanceRecorder(case.scenario,
+                               case.wind_field_duration_s if field is not None else None)]
+
+
+def _alone(run, case, out_dir, model, field):
     try:
-        return run([scenario], out_dirs=[out_dir], model=model, wind_fields=[field])[0]
+        return run([case.scenario], out_dirs=[out_dir], model=model, wind_fields=[field],
+                   recorders=[_provenance(case, field)])[0]
     except Exception as exc:  # noqa: BLE001 - recorded for this member
         return exc
 

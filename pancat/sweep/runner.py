@@ -15,6 +15,7 @@ reports every case.
 
 from __future__ import annotations
 
+import sys
 import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,7 +23,7 @@ from pathlib import Path
 from pancat import __version__
 from pancat.errors import InputError
 from pancat.exit_codes import status_kind
-from pancat.provenance import code_identity
+from pancat.provenance import code_identity, command_line
 from pancat.results.summary import atomic_write_text
 from pancat.sweep import envelope as env
 from pancat.sweep import report
@@ -33,6 +34,7 @@ from pancat.sweep.execution import (
     dask_client,
     default_n_workers,
     run_cases,
+    scheduler_from_env,
 )
 from pancat.sweep.grouping import mixed_paths, plan_groups, run_ensemble_cases
 from pancat.sweep.preflight import preflight
@@ -84,7 +86,11 @@ def run_sweep(sweep_file: str | Path, out_dir: str | Path, scheduler: str | None
     Args:
         sweep_file: the SWEEP.toml (`pancat.sweep.spec`).
         out_dir: the sweep folder (created; reopened to resume).
-        scheduler: address of an existing Dask scheduler; None starts a local cluster.
+        scheduler: address of an existing Dask scheduler, a connected
+            `distributed.Client` or a cluster object (dask-jobqueue, dask-kubernetes,
+            `LocalCluster`: anything with a ``scheduler_address``); None:
+            ``$DASK_SCHEDULER_ADDRESS`` if set, else a local cluster
+            (`pancat.sweep.execution`).
         n_workers: local worker processes (default: one per usable core).
         progress: show a progress bar (tqdm, on stderr).
         runner: case runner (default `run_scenario_case`, the coupled simulation).
@@ -109,7 +115,9 @@ def run_sweep(sweep_file: str | Path, out_dir: str | Path, scheduler: str | None
     """
     from pancat.sweep.security import check_scheduler_address
 
-    check_scheduler_address(scheduler, allow_insecure_tcp)
+    scheduler = scheduler_from_env(scheduler)
+    if isinstance(scheduler, str):
+        check_scheduler_address(scheduler, allow_insecure_tcp)
     spec = load_sweep(sweep_file)
     preflight(spec.cases, spec.source)  # line checks of every set-up, before any folder
     out = open_sweep_folder(out_dir, _manifest(spec), accept_changes)  # refuses mixing
@@ -183,9 +191,13 @@ def _compute(spec: SweepSpec, out: Path, pending: list[SweepCase], records: dict
 
     failed = [sum(r["status"] == STATUS_FAILED for r in records.values())]
 
+    command = command_line()
+
     def on_record(rec: dict) -> None:
         if status_kind(rec.get("summary") or {"status": "ok"}) == "interrupted":
             return  # a case cut short by Ctrl-C is not a result: a resume recomputes it
+        if isinstance(rec.get("provenance"), dict):  # the worker's argv is not the command
+            rec["provenance"]["command_line"] = command
         write_case(out, rec)
         old = records.get(rec["case_id"])
         failed[0] += (rec["status"] == STATUS_FAILED) - (
@@ -202,6 +214,9 @@ def _compute(spec: SweepSpec, out: Path, pending: list[SweepCase], records: dict
     key = f"pancat-sweep-{spec.sha256[:8]}-{uuid.uuid4().hex[:6]}"
     try:
         with dask_client(scheduler, n_workers, timeout_s, security) as client:
+            link = getattr(client, "pancat_dashboard", None)
+            if progress and link is not None:
+                print(f"pancat: Dask dashboard at {link}", file=sys.stderr, flush=True)
             run_cases(client, pending, runner, run_dirs, on_record, key, groups, group_runner)
             _retry_killed_alone(client, pending, run_dirs, records, runner, on_record, key)
     finally:

@@ -25,8 +25,8 @@ def run_validation(name: str, out_dir: str | Path, quiet: bool = False,
     """
     if name not in VALIDATIONS:
         raise InputError(name, None, f"unknown validation (known: {', '.join(VALIDATIONS)})")
-    from pancat.cli_support import progress_bar
     from pancat.results.summary import atomic_write_text, json_ready
+    from pancat.runs import progress_bar
     from pancat.validation.en50318 import validate_en50318, validation_scenarios
 
     out = Path(out_dir)

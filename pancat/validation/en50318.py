@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from pancat.config import load_scenario
+from pancat.recorders.provenance import ProvenanceRecorder
 from pancat.simulation import run_scenario
 
 BANDS: dict[int, dict[str, tuple[float, float]]] = {
@@ -172,7 +173,8 @@ def validate_en50318(speeds: Sequence[int] = (250, 300), out_dir: str | Path | N
     report = ValidationReport()
     for v, scenario in validation_scenarios(speeds, overrides).items():
         run_dir = None if out_dir is None else Path(out_dir) / f"en50318_{v}"
-        result = run_scenario(scenario, out_dir=run_dir, progress=progress)
+        result = run_scenario(scenario, out_dir=run_dir, progress=progress,
+                              recorders=[ProvenanceRecorder(scenario)])
         if status_kind(result.summary) == "interrupted":
             raise KeyboardInterrupt
         report.summaries[v] = result.summary
