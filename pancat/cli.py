@@ -133,7 +133,7 @@ def run(scenario: str | None = typer.Argument(None, help="Scenario file or packa
         summary = rerun_from(from_, out, rerun, quiet=quiet,
                              accept_version_mismatch=accept_version_mismatch, warn=_warn)
     else:
-        summary = run_one(scenario, out, set_, rerun, csv=csv, quiet=quiet, warn=_warn)
+        summary = run_one(str(scenario), out, set_, rerun, csv=csv, quiet=quiet, warn=_warn)
     typer.echo(_summary_line(summary))
     code = run_exit_code(summary)
     if code:

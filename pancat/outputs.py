@@ -156,7 +156,7 @@ def _pid_alive(pid: int) -> bool:
 
 def clean_stale_builds(dest: Path) -> list[Path]:
     """Remove build/old folders of `dest` left by processes that no longer run."""
-    removed = []
+    removed: list[Path] = []
     parent = dest.absolute().parent
     if not parent.is_dir():
         return removed

@@ -74,7 +74,7 @@ def git_state() -> tuple[str | None, bool | None]:
 
 
 @functools.cache
-def code_identity() -> dict:
+def code_identity() -> dict[str, Any]:
     """The code's identity (cached per process).
 
     Returns:
@@ -86,7 +86,7 @@ def code_identity() -> dict:
             "source_sha256": source_sha256()}
 
 
-def describe(identity: dict) -> str:
+def describe(identity: dict[str, Any]) -> str:
     """Short text of an identity, e.g. ``0.1.0 (f8c596e, dirty)`` or ``0.1.0 (src 3fa2…)``."""
     if identity.get("git_commit"):
         dirty = ", dirty" if identity.get("git_dirty") else ""
@@ -131,7 +131,7 @@ def environment() -> dict[str, str | None]:
     return out
 
 
-def resolved_scenario(scenario: object) -> dict:
+def resolved_scenario(scenario: object) -> dict[str, Any]:
     """The scenario as a plain mapping with every default filled in (JSON-ready).
 
     Loading it back with `pancat.strict.from_mapping` (`scenario_from_record`) gives an
@@ -140,7 +140,7 @@ def resolved_scenario(scenario: object) -> dict:
     """
     import dataclasses
 
-    data = _plain(dataclasses.asdict(scenario))  # type: ignore[call-overload]
+    data: dict[str, Any] = _plain(dataclasses.asdict(scenario))  # type: ignore[call-overload]
     if data.get("source"):
         data["source"] = str(Path(data["source"]).resolve())
     return data
@@ -170,7 +170,7 @@ def _without_none(value: Any) -> Any:
     return value
 
 
-def _plain(value: object) -> object:
+def _plain(value: Any) -> Any:
     if isinstance(value, dict):
         return {k: _plain(v) for k, v in value.items()}
     if isinstance(value, list | tuple):

@@ -26,6 +26,8 @@ import importlib.util
 import math
 import os
 import sys
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -43,31 +45,33 @@ class _Kernel:
     """numba.njit(cache=True, nogil=True, error_model="numpy") of `func` at its first call;
     the plain function if numba does not import or compile (one line on stderr)."""
 
-    def __init__(self, func):
-        self.py_func, self._run = func, None
+    def __init__(self, func: Callable[..., Any]) -> None:
+        self.py_func = func
+        self._run: Callable[..., Any] | None = None
         self.__name__, self.__doc__ = func.__name__, func.__doc__
 
-    def __call__(self, *args):
+    def __call__(self, *args: Any) -> Any:
         run = self._run
         if run is None:
             run = self._run = self._compile()
         return run(*args)
 
-    def _compile(self):
+    def _compile(self) -> Callable[..., Any]:
         try:
             import numba
 
             # error_model="numpy": a float division by zero gives inf/nan instead of a
             # Python exception check, which also lets LLVM vectorise the loops
-            return numba.njit(cache=_cache_writable(), nogil=True,
-                              error_model="numpy")(self.py_func)
+            compiled: Callable[..., Any] = numba.njit(
+                cache=_cache_writable(), nogil=True, error_model="numpy")(self.py_func)
+            return compiled
         except Exception as exc:  # noqa: BLE001 - never crash on a numba problem
             print(f"wind: numba unavailable for {self.__name__} ({exc}); using Python",
                   file=sys.stderr)
             return self.py_func
 
 
-def njit(func):
+def njit(func: Callable[..., Any]) -> Callable[..., Any]:
     """The compiled-at-first-call kernel of `func`, or `func` itself without numba."""
     return _Kernel(func) if NUMBA_AVAILABLE else func
 
@@ -78,8 +82,11 @@ def use_kernels() -> bool:
 
 
 @njit
-def bridge_group(xs, zr_sec, zi_sec, rate, amp, omega, step_r, step_i, x, t, k, rows, innov,
-                 lo, hi, uniform, out, e2buf, e_len, len_row, pr, pi):  # pragma: no cover
+def bridge_group(xs: Any, zr_sec: Any, zi_sec: Any, rate: Any, amp: Any,  # pragma: no cover
+                 omega: Any,
+                 step_r: Any, step_i: Any, x: Any, t: Any, k: Any, rows: Any, innov: Any,
+                 lo: Any, hi: Any, uniform: Any, out: Any, e2buf: Any, e_len: Any,
+                 len_row: Any, pr: Any, pi: Any) -> None:
     """Bridge the points lo..hi-1 (one group of intervals) and write their series.
 
     Args:
@@ -168,7 +175,8 @@ def bridge_group(xs, zr_sec, zi_sec, rate, amp, omega, step_r, step_i, x, t, k, 
 
 
 @njit
-def markov_chain(z, r_rows, s_rows, which):  # pragma: no cover - compiled
+def markov_chain(z: Any, r_rows: Any, s_rows: Any, which: Any  # pragma: no cover - compiled
+                 ) -> None:
     """In place z[k] = s z[k] + r z[k-1] for k >= 1 (the field's Cholesky recursion).
 
     r_rows, s_rows: (n_steps, n_f) ratios of the distinct steps; which: (n_sec,) row of

@@ -25,8 +25,9 @@ from __future__ import annotations
 import bisect
 import math
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -74,6 +75,8 @@ class CXCoefficients:
     yaw_rad: np.ndarray
     components: tuple[AeroComponent, ...]
     source: str = ""
+    _table: np.ndarray = field(init=False, repr=False, compare=False)  # (n_yaw, 3, n_c)
+    _grid: list[float] = field(init=False, repr=False, compare=False)  # yaw_rad as floats
 
     def __post_init__(self) -> None:
         stack = np.array([[getattr(c, key) for c in self.components]
@@ -109,7 +112,7 @@ class CXCoefficients:
         out = table[i + 1] - table[i]
         out *= theta[:, None, None]
         out += table[i]
-        return out
+        return np.asarray(out)
 
     def index(self, name: str) -> int:
         """Position of component `name` in `components`."""
@@ -137,7 +140,7 @@ def load_cx_coefficients(path: str | Path | None = None) -> CXCoefficients:
     return CXCoefficients(np.radians(np.asarray(yaw, float)), parsed, src)
 
 
-def _component(src: str, i: int, table: dict, n_yaw: int) -> AeroComponent:
+def _component(src: str, i: int, table: dict[str, Any], n_yaw: int) -> AeroComponent:
     where = f"components[{i}]"
     for key in table:
         if key not in _COMPONENT_KEYS:

@@ -36,6 +36,8 @@ stout lower arm), which are estimates.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
+from pathlib import Path
 
 import numpy as np
 
@@ -79,7 +81,8 @@ MEMBERS = {
 }
 
 
-def component_tables(kind: str, params: dict, yaw_rad: np.ndarray, head_lift: float = 0.0):
+def component_tables(kind: str, params: dict[str, float], yaw_rad: np.ndarray,
+                     head_lift: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(C_D A, C_L A, C_M A h) over yaw_rad (n,) for one member (see module doc)."""
     c = np.cos(yaw_rad)
     zero = np.zeros_like(yaw_rad)
@@ -94,7 +97,7 @@ def component_tables(kind: str, params: dict, yaw_rad: np.ndarray, head_lift: fl
     return k * n * c * s_th**2, k * n * c * s_th * c_th, zero
 
 
-def tables(head_lift: float) -> dict:
+def tables(head_lift: float) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """All components' tables on YAW_DEG for a bow lift coefficient head_lift [-]."""
     yaw = np.radians(np.asarray(YAW_DEG, float))
     return {name: component_tables(m[5], m[6], yaw, head_lift) for name, m in MEMBERS.items()}
@@ -152,11 +155,11 @@ HEADER = """\
 """
 
 
-def _fmt(values) -> str:
+def _fmt(values: Iterable[float]) -> str:
     return "[" + ", ".join(f"{v if abs(v) > 1e-12 else 0.0:.6g}" for v in values) + "]"
 
 
-def write_default_file(path) -> None:
+def write_default_file(path: str | Path) -> None:
     """Write the default coefficient file (the tables of this module, calibrated)."""
     head_lift = calibrated_head_lift()
     tab = tables(head_lift)

@@ -19,7 +19,9 @@ attachment, alpha = 21.02 deg); the Table 1 lower-arm angle itself is 19.58 deg.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from scipy.optimize import brentq
@@ -48,7 +50,7 @@ class BodyPose:
     z: float
     theta: float
 
-    def point(self, local) -> np.ndarray:
+    def point(self, local: Sequence[float] | np.ndarray) -> np.ndarray:
         """Position (x, z) [m] of the body-frame point local = (xi, zeta) [m]."""
         c, s = math.cos(self.theta), math.sin(self.theta)
         return np.array([self.x + local[0] * c - local[1] * s,
@@ -73,8 +75,8 @@ class PlanarPose:
 
     alpha: float
     theta_top: float
-    points: dict  # name -> (2,) position [m]
-    angles: dict  # name -> theta [rad] from +x towards +z
+    points: dict[str, np.ndarray]  # name -> (2,) position [m]
+    angles: dict[str, float]  # name -> theta [rad] from +x towards +z
 
 
 def planar_pose(alpha: float) -> PlanarPose:
@@ -99,17 +101,17 @@ def strip_height(alpha: float) -> float:
 
 def alpha_for_head_height(height_m: float) -> float:
     """Raising angle [rad] that puts the head joint at height_m [m] above the base CoM."""
-    return brentq(lambda a: head_height(a) - height_m, math.radians(5.0), math.radians(50.0),
-                  xtol=1e-13)
+    return float(brentq(lambda a: head_height(a) - height_m, math.radians(5.0),
+                        math.radians(50.0), xtol=1e-13))
 
 
 def alpha_for_strip_height(height_m: float) -> float:
     """Raising angle [rad] that puts the strip height_m [m] above the base attachment."""
-    return brentq(lambda a: strip_height(a) - height_m, math.radians(5.0), math.radians(50.0),
-                  xtol=1e-13)
+    return float(brentq(lambda a: strip_height(a) - height_m, math.radians(5.0),
+                        math.radians(50.0), xtol=1e-13))
 
 
-def planar_jacobians(alpha: float, step: float = 1e-6) -> dict:
+def planar_jacobians(alpha: float, step: float = 1e-6) -> dict[str, Any]:
     """Derivatives with respect to alpha, by central differences.
 
     Returns:
@@ -118,7 +120,7 @@ def planar_jacobians(alpha: float, step: float = 1e-6) -> dict:
         "contact": dz_strip/dalpha [m/rad] of the contact point (the strip CoM).
     """
     lo, hi = planar_pose(alpha - step), planar_pose(alpha + step)
-    out = {}
+    out: dict[str, Any] = {}
     for name in lo.points:
         dp = (hi.points[name] - lo.points[name]) / (2 * step)
         dth = (hi.angles[name] - lo.angles[name]) / (2 * step)

@@ -78,19 +78,14 @@ class WindField:
     t_s: np.ndarray
     u_ms: np.ndarray
     w_ms: np.ndarray
-    spectra: dict
-    amplitudes: dict
+    spectra: dict[str, ComponentSpectrum]
+    amplitudes: dict[str, np.ndarray]
     n_fft: int
 
     @property
     def lateral_ms(self) -> np.ndarray:
         """Horizontal velocity normal to the track (+y) [m/s], shape (n_t, n_sec)."""
         return self.u_ms * math.sin(self.params.direction_rad)
-
-    @property
-    def longitudinal_ms(self) -> np.ndarray:
-        """Horizontal velocity along the track (+x) [m/s], shape (n_t, n_sec)."""
-        return self.u_ms * math.cos(self.params.direction_rad)
 
 
 def sections_along_line(start_m: float, end_m: float, step_m: float) -> np.ndarray:
@@ -109,7 +104,7 @@ def synthesis_length(params: WindParams, duration_s: float) -> int:
     n = scipy.fft.next_fast_len(n, real=True)
     while n % 2:
         n = scipy.fft.next_fast_len(n + 1, real=True)
-    return n
+    return int(n)
 
 
 def component_spectrum(params: WindParams, component: str, n_fft: int) -> ComponentSpectrum:

@@ -88,7 +88,8 @@ def read_force_file(path: str | Path) -> ForceHistory:
         text = path.read_text()
     except OSError as exc:
         raise WindInputError(src, None, f"cannot read force file: {exc.strerror}") from None
-    meta, rows = {}, []
+    meta: dict[str, str] = {}
+    rows: list[tuple[int, list[float]]] = []
     for number, line in enumerate(text.splitlines(), start=1):
         stripped = line.strip()
         if not stripped or stripped.startswith("#"):
@@ -105,7 +106,8 @@ def read_force_file(path: str | Path) -> ForceHistory:
     return ForceHistory(name, meta.get("body", ""), data[:, 0], data[:, 1:4], data[:, 4:7])
 
 
-def _data_row(src: str, number: int, line: str, t_prev: float | None):
+def _data_row(src: str, number: int, line: str, t_prev: float | None
+              ) -> tuple[int, list[float]]:
     fields = line.split()
     if len(fields) != len(COLUMNS):
         raise WindInputError(src, f"line {number}", f"expected {len(COLUMNS)} columns "

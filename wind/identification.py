@@ -36,6 +36,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from scipy.optimize import lsq_linear
@@ -83,7 +84,7 @@ class IdentificationResult:
         condition_number: s_max / s_min of the weighted, column-scaled design.
     """
 
-    unknowns: tuple
+    unknowns: tuple[tuple[str, str], ...]
     values: np.ndarray
     standard_errors: np.ndarray
     residuals: np.ndarray
@@ -91,7 +92,7 @@ class IdentificationResult:
     condition_number: float
 
 
-def cx_geometry(head_height_m: float) -> dict:
+def cx_geometry(head_height_m: float) -> dict[str, Any]:
     """Points (x, z) [m] and Jacobians (x', z', pitch') of the CX components at a head
     height, from `wind.cx_kinematics`; key "contact" holds z_C' [m/rad]."""
     alpha = kin.alpha_for_head_height(head_height_m)
@@ -101,7 +102,7 @@ def cx_geometry(head_height_m: float) -> dict:
     return geo
 
 
-def _rows(geo: dict, name: str, q: float, balance_xz) -> np.ndarray:
+def _rows(geo: dict[str, Any], name: str, q: float, balance_xz: Sequence[float]) -> np.ndarray:
     """(4, 3): rows D, L, M, S; columns CDA, CLA, CMAh of one component."""
     x, z, dx, dz, dp = geo[name]
     zc = geo["contact"]
@@ -110,9 +111,11 @@ def _rows(geo: dict, name: str, q: float, balance_xz) -> np.ndarray:
                          [-dx / zc, dz / zc, dp / zc]])
 
 
-def design(conditions: Sequence[TunnelCondition], unknowns: Sequence[tuple],
-           known: CXCoefficients, rho: float = 1.225, balance_xz=(0.0, 0.0),
-           geometry: Callable[[float], dict] = cx_geometry):
+def design(conditions: Sequence[TunnelCondition], unknowns: Sequence[tuple[str, str]],
+           known: CXCoefficients, rho: float = 1.225,
+           balance_xz: Sequence[float] = (0.0, 0.0),
+           geometry: Callable[[float], dict[str, Any]] = cx_geometry
+           ) -> tuple[np.ndarray, np.ndarray]:
     """Design matrix (4 m, p) of the unknowns and the known components' part (4 m,)."""
     a = np.zeros((4 * len(conditions), len(unknowns)))
     b = np.zeros(4 * len(conditions))
@@ -142,9 +145,11 @@ def rank_and_condition(a: np.ndarray, rtol: float = 1e-9) -> tuple[int, float]:
 
 
 def identify(conditions: Sequence[TunnelCondition], measured: np.ndarray,
-             unknowns: Sequence[tuple], known: CXCoefficients, noise_rel: float = 0.02,
-             bounds=(-np.inf, np.inf), rho: float = 1.225, balance_xz=(0.0, 0.0),
-             geometry: Callable[[float], dict] = cx_geometry) -> IdentificationResult:
+             unknowns: Sequence[tuple[str, str]], known: CXCoefficients,
+             noise_rel: float = 0.02, bounds: Any = (-np.inf, np.inf), rho: float = 1.225,
+             balance_xz: Sequence[float] = (0.0, 0.0),
+             geometry: Callable[[float], dict[str, Any]] = cx_geometry
+             ) -> IdentificationResult:
     """Identify `unknowns` from measurements (m, 4) = (D, L, M, S) per condition.
 
     Raises:
@@ -165,7 +170,7 @@ def identify(conditions: Sequence[TunnelCondition], measured: np.ndarray,
                                 rank, cond)
 
 
-def _diagnosis(a: np.ndarray, unknowns: Sequence[tuple], rtol: float = 1e-9) -> str:
+def _diagnosis(a: np.ndarray, unknowns: Sequence[tuple[str, str]], rtol: float = 1e-9) -> str:
     """The undetermined combinations of unknowns (null space of the scaled design)."""
     norms = np.linalg.norm(a, axis=0)
     scaled = a / np.where(norms > 0, norms, 1.0)

@@ -25,7 +25,10 @@ V = 0 it is the point spectrum.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from wind import _kernels
 from wind.errors import WindInputError
@@ -36,18 +39,21 @@ GROUP_AMPLITUDES = 65536
 the innovations are drawn, hence the realisation; never change it."""
 
 
-def bridge_weights(rate: np.ndarray, d_left, d_right):
+def bridge_weights(rate: np.ndarray, d_left: ArrayLike, d_right: ArrayLike
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """OU-bridge weights (A, B, sqrt(V)) for points d_left [m] after their left and
     d_right [m] before their right neighbour, decay rates `rate` [1/m] > 0; all arguments
     broadcast together. A point on a neighbour (d = 0) gets that neighbour's value (V = 0);
     d_left + d_right must be > 0."""
-    e1, e2 = np.expm1(-rate * d_left), np.expm1(-rate * d_right)
-    e = np.expm1(-rate * (d_left + d_right))
+    dl, dr = np.asarray(d_left, float), np.asarray(d_right, float)
+    e1, e2 = np.expm1(-rate * dl), np.expm1(-rate * dr)
+    e = np.expm1(-rate * (dl + dr))
     q1, q2, q = -e1 * (2.0 + e1), -e2 * (2.0 + e2), -e * (2.0 + e)
     return (1.0 + e1) * q2 / q, (1.0 + e2) * q1 / q, np.sqrt(q1 * q2 / q)
 
 
-def unit_innovations(rng: np.random.Generator, n: int, out: np.ndarray | None = None):
+def unit_innovations(rng: np.random.Generator, n: int, out: np.ndarray | None = None
+                     ) -> np.ndarray:
     """Complex innovations of unit variance, E|xi|^2 = 1, uncorrelated [-], shape (n,).
 
     Real and imaginary parts are independent uniforms of variance 1/2 (cheaper than
@@ -62,7 +68,8 @@ def unit_innovations(rng: np.random.Generator, n: int, out: np.ndarray | None = 
 
 
 def _bridged_amplitudes(xs: np.ndarray, z_sec: np.ndarray, rate: np.ndarray, x: np.ndarray,
-                        rng: np.random.Generator):
+                        rng: np.random.Generator
+                        ) -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray, int]]:
     """Yield (j, z, row, r): amplitudes z (len(j), n_f) at the points x[j] (x sorted
     increasing), the rows of their intervals within the group and their rank r within
     their interval.
@@ -111,9 +118,9 @@ def _moving_component(field: WindField, spec: ComponentSpectrum, z_sec: np.ndarr
     dt = np.diff(t)
     uniform = t.size > 1 and bool(np.all(np.abs(dt - dt[0]) <= 1e-12 * max(1.0, abs(t[-1]))))
     if _kernels.use_kernels():
-        return _moving_component_kernel(field.x_m, z_sec, spec, x, t, rng, uniform)
+        return np.asarray(_moving_component_kernel(field.x_m, z_sec, spec, x, t, rng, uniform))
     step = np.exp(1j * omega * dt[0])[None, :] if uniform else None
-    prev_rows, prev_ph = None, None
+    prev_rows, prev_ph = np.empty(0, dtype=np.intp), np.empty((0, omega.size), dtype=complex)
     for j, z, row, r in _bridged_amplitudes(field.x_m, z_sec, spec.decay_per_m, x, rng):
         if r == 0 or step is None or r % 256 == 0:
             phase = np.outer(t[j], omega)
@@ -125,7 +132,9 @@ def _moving_component(field: WindField, spec: ComponentSpectrum, z_sec: np.ndarr
     return out
 
 
-def _moving_component_kernel(xs, z_sec, spec: ComponentSpectrum, x, t, rng, uniform: bool):
+def _moving_component_kernel(xs: np.ndarray, z_sec: np.ndarray, spec: ComponentSpectrum,
+                             x: np.ndarray, t: np.ndarray, rng: np.random.Generator,
+                             uniform: bool) -> np.ndarray:
     """`_moving_component` by the compiled kernel (`wind._kernels.bridge_group`): the same
     groups and the same draws in the same order as the reference, equal to roundoff."""
     rate = np.maximum(spec.decay_per_m, 1e-12)
@@ -222,10 +231,10 @@ def moving_point_psd(spec: ComponentSpectrum, speed_ms: float, f_hz: np.ndarray,
     if time_step_s is None:
         lor = 2.0 * b / (b**2 + (2.0 * np.pi * (f - fl)) ** 2)
         lor += 2.0 * b / (b**2 + (2.0 * np.pi * (f + fl)) ** 2)
-        return lor @ var
+        return np.asarray(lor @ var)
     rho = np.exp(-b * time_step_s)
     num = -np.expm1(-2.0 * b * time_step_s)
     phi, theta = 2.0 * np.pi * f * time_step_s, 2.0 * np.pi * fl * time_step_s
     p = num / (1.0 - 2.0 * rho * np.cos(phi - theta) + rho**2)
     p += num / (1.0 - 2.0 * rho * np.cos(phi + theta) + rho**2)
-    return time_step_s * (p @ var)
+    return np.asarray(time_step_s * (p @ var))

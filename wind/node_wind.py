@@ -47,7 +47,8 @@ class NodeWind:
         self._row = np.empty(xs.size)
         self._a, self._b = np.empty(x.size), np.empty(x.size)
 
-    def __call__(self, t_s: float, out_y: np.ndarray, out_z: np.ndarray):
+    def __call__(self, t_s: float, out_y: np.ndarray, out_z: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
         """Write the wind velocity [m/s] at time t_s [s] into out_y, out_z (shape (n,))."""
         s = t_s / self._dt
         last = self._n_t - 1

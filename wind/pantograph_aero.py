@@ -27,13 +27,16 @@ Jacobians). Component names and bodies: `wind.cx_coefficients`.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from wind.cx_coefficients import CXCoefficients
 
 
-def relative_flow(train_speed_ms: float, wind_velocity_ms) -> tuple[float, float]:
+def relative_flow(train_speed_ms: float, wind_velocity_ms: Sequence[float] | np.ndarray
+                  ) -> tuple[float, float]:
     """Horizontal relative flow speed V_rel [m/s] and yaw angle psi [rad].
 
     Args:
@@ -68,7 +71,9 @@ class PantographAero:
         self._coef = np.empty((3, n))
         self._arm = np.empty((n, 3))
 
-    def component_forces(self, train_speed_ms: float, wind_velocity_ms, out=None):
+    def component_forces(self, train_speed_ms: float,
+                         wind_velocity_ms: Sequence[float] | np.ndarray,
+                         out: np.ndarray | None = None) -> np.ndarray:
         """Drag, lift and couple of every component [N, N, N m], as an array (3, n_c).
 
         Args:
@@ -79,7 +84,8 @@ class PantographAero:
         out *= 0.5 * self.rho * v_rel**2
         return out
 
-    def component_forces_series(self, train_speed_ms: float, wind_velocity_ms) -> np.ndarray:
+    def component_forces_series(self, train_speed_ms: float, wind_velocity_ms: ArrayLike
+                                ) -> np.ndarray:
         """`component_forces` of many samples: wind (n, 3) [m/s] -> (n, 3, n_c)."""
         w = np.asarray(wind_velocity_ms, dtype=float)
         vx = w[:, 0] - train_speed_ms
@@ -88,9 +94,10 @@ class PantographAero:
         out *= (0.5 * self.rho * v2)[:, None, None]
         return out
 
-    def wrenches(self, train_speed_ms: float, wind_velocity_ms, app_points_m: np.ndarray,
-                 com_m: np.ndarray, out_force: np.ndarray | None = None,
-                 out_moment: np.ndarray | None = None):
+    def wrenches(self, train_speed_ms: float, wind_velocity_ms: Sequence[float] | np.ndarray,
+                 app_points_m: np.ndarray, com_m: np.ndarray,
+                 out_force: np.ndarray | None = None,
+                 out_moment: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """World-frame force and moment at each component's body centre of mass.
 
         No temporaries when out_force and out_moment are given (the per-step hot loop).
@@ -144,8 +151,9 @@ class PantographAero:
         out += com_m
         return out
 
-    def global_loads(self, train_speed_ms: float, wind_velocity_ms, points_xz: np.ndarray,
-                     balance_xz=(0.0, 0.0)) -> tuple[float, float, float]:
+    def global_loads(self, train_speed_ms: float, wind_velocity_ms: Sequence[float] | np.ndarray,
+                     points_xz: np.ndarray, balance_xz: Sequence[float] = (0.0, 0.0)
+                     ) -> tuple[float, float, float]:
         """Global drag D [N] (aft +), lift L [N], pitch moment M_y [N m] about the balance.
 
         Args:
@@ -155,14 +163,16 @@ class PantographAero:
         drag, lift, couple = self.component_forces(train_speed_ms, wind_velocity_ms)
         return global_loads(drag, lift, couple, points_xz, balance_xz)
 
-    def uplift(self, train_speed_ms: float, wind_velocity_ms, jacobians: np.ndarray,
+    def uplift(self, train_speed_ms: float, wind_velocity_ms: Sequence[float] | np.ndarray,
+               jacobians: np.ndarray,
                contact_jacobian: float) -> float:
         """Aerodynamic uplift S [N] (Eq. 7) with Jacobians (n_c, 3) = (x', z', pitch')."""
         drag, lift, couple = self.component_forces(train_speed_ms, wind_velocity_ms)
         return aerodynamic_uplift(-drag, lift, couple, jacobians, contact_jacobian)
 
 
-def global_loads(drag, lift, couple, points_xz, balance_xz=(0.0, 0.0)):
+def global_loads(drag: np.ndarray, lift: np.ndarray, couple: np.ndarray, points_xz: ArrayLike,
+                 balance_xz: Sequence[float] = (0.0, 0.0)) -> tuple[float, float, float]:
     """D [N], L [N], M_y [N m] from per-component drag, lift, couple (n_c,) (see module)."""
     p = np.asarray(points_xz, dtype=float)
     dx, dz = p[:, 0] - balance_xz[0], p[:, 1] - balance_xz[1]
@@ -170,7 +180,8 @@ def global_loads(drag, lift, couple, points_xz, balance_xz=(0.0, 0.0)):
     return float(np.sum(drag)), float(np.sum(lift)), moment
 
 
-def aerodynamic_uplift(force_x, force_z, couple_y, jacobians, contact_jacobian: float) -> float:
+def aerodynamic_uplift(force_x: np.ndarray, force_z: np.ndarray, couple_y: np.ndarray,
+                       jacobians: ArrayLike, contact_jacobian: float) -> float:
     """S = sum_i (F_x,i x_i' + F_z,i z_i' + M_y,i pitch_i') / z_C'  [N].
 
     Args:

@@ -84,4 +84,4 @@ def bin_variances(spectrum: SpectrumFunc, component: str, sigma: float, length_s
     half = 0.5 * (hi - lo)
     nodes = (0.5 * (hi + lo))[:, None] + half[:, None] * _GAUSS_X[None, :]
     values = spectrum(nodes, component, sigma, length_scale, mean_speed)
-    return half * (values @ _GAUSS_W)
+    return np.asarray(half * (values @ _GAUSS_W))

@@ -9,13 +9,19 @@ scipy.signal.coherence gives its square.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy.signal import welch
 
+if TYPE_CHECKING:
+    from wind.field import WindField
 
-def welch_psd(series: np.ndarray, time_step_s: float, segment_s: float):
+
+def welch_psd(series: np.ndarray, time_step_s: float, segment_s: float
+              ) -> tuple[np.ndarray, np.ndarray]:
     """Ensemble-averaged Welch PSD.
 
     Args:
@@ -33,7 +39,8 @@ def welch_psd(series: np.ndarray, time_step_s: float, segment_s: float):
     return f, p.mean(axis=1)
 
 
-def log_bands(f: np.ndarray, values: np.ndarray, f_lo: float, f_hi: float, n_bands: int):
+def log_bands(f: np.ndarray, values: np.ndarray, f_lo: float, f_hi: float, n_bands: int
+              ) -> tuple[np.ndarray, np.ndarray]:
     """Mean of `values` in logarithmic bands of `[f_lo, f_hi]` [Hz] (empty bands dropped).
 
     Returns:
@@ -50,7 +57,8 @@ def log_bands(f: np.ndarray, values: np.ndarray, f_lo: float, f_hi: float, n_ban
 
 
 def psd_band_ratios(f: np.ndarray, psd: np.ndarray, target: Callable[[np.ndarray], np.ndarray],
-                    f_lo: float, f_hi: float, n_bands: int = 16):
+                    f_lo: float, f_hi: float, n_bands: int = 16
+                    ) -> tuple[np.ndarray, np.ndarray]:
     """Estimated over target PSD on logarithmic bands (band means of both).
 
     Returns:
@@ -62,7 +70,8 @@ def psd_band_ratios(f: np.ndarray, psd: np.ndarray, target: Callable[[np.ndarray
     return fc, est / tgt
 
 
-def root_coherence(a: np.ndarray, b: np.ndarray, time_step_s: float, segment_s: float):
+def root_coherence(a: np.ndarray, b: np.ndarray, time_step_s: float, segment_s: float
+                   ) -> tuple[np.ndarray, np.ndarray]:
     """Ensemble root-coherence |<S_ab>| / sqrt(<S_aa><S_bb>) of columns of a and b.
 
     Args:
@@ -85,7 +94,7 @@ def root_coherence(a: np.ndarray, b: np.ndarray, time_step_s: float, segment_s: 
 
 def point_report(series: np.ndarray, time_step_s: float, mean_target: float, sigma_target: float,
                  target_psd: Callable[[np.ndarray], np.ndarray], f_lo: float = 0.02,
-                 f_hi: float = 5.0, segment_s: float = 100.0) -> dict:
+                 f_hi: float = 5.0, segment_s: float = 100.0) -> dict[str, Any]:
     """Mean, sigma and PSD of a series (or ensemble) against the targets.
 
     Returns:
@@ -101,7 +110,12 @@ def point_report(series: np.ndarray, time_step_s: float, mean_target: float, sig
             "psd_ratio": ratio.tolist(), "psd_max_deviation": float(np.max(np.abs(ratio - 1)))}
 
 
-def field_report(field, f_lo: float = 0.02, f_hi: float = 5.0) -> dict:
+def _target(spec: Callable[..., np.ndarray], component: str, sigma: float, scale: float,
+            mean_speed: float, f: np.ndarray) -> np.ndarray:
+    return spec(f, component, sigma, scale, mean_speed)
+
+
+def field_report(field: WindField, f_lo: float = 0.02, f_hi: float = 5.0) -> dict[str, Any]:
     """Statistics of a generated field against its targets (JSON-ready; `pancat wind`).
 
     All sections are pooled (they share the point statistics). For records shorter than
@@ -120,13 +134,13 @@ def field_report(field, f_lo: float = 0.02, f_hi: float = 5.0) -> dict:
     spec = get_spectrum(p.spectrum)
     record = field.t_s[-1] - field.t_s[0]
     segment = min(100.0, max(record / 2.0, 4.0 * dt))
-    out = {}
+    out: dict[str, Any] = {}
     for c in ("u", "w"):
         sigma = p.sigma_u if c == "u" else p.sigma_w
         scale = p.scale_u_m if c == "u" else p.scale_w_m
         series = getattr(field, f"{c}_ms")
         rep = point_report(series, dt, p.mean_speed_ms if c == "u" else 0.0, sigma,
-                           lambda f, c=c, s=sigma, sc=scale: spec(f, c, s, sc, p.mean_speed_ms),
+                           functools.partial(_target, spec, c, sigma, scale, p.mean_speed_ms),
                            max(f_lo, 2.0 / segment), f_hi, segment)
         rep["std_synthesised"] = float(np.sqrt(field.spectra[c].synthesised_variance))
         out[c] = rep

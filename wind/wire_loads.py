@@ -20,6 +20,7 @@ Sec. 5), C_L = 0 (no lift on a round wire); the diameters belong to the catenary
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 DEFAULT_DRAG_COEFFICIENT = 1.0
 DEFAULT_LIFT_COEFFICIENT = 0.0
@@ -39,8 +40,8 @@ class WireLoads:
         air_density_kg_m3: rho [kg/m^3].
     """
 
-    def __init__(self, n: int, drag_coefficient, lift_coefficient, diameter_m,
-                 air_density_kg_m3: float = 1.225):
+    def __init__(self, n: int, drag_coefficient: ArrayLike, lift_coefficient: ArrayLike,
+                 diameter_m: ArrayLike, air_density_kg_m3: float = 1.225) -> None:
         self.n = int(n)
         self.drag = np.broadcast_to(np.asarray(drag_coefficient, float), (self.n,)).copy()
         self.lift = np.broadcast_to(np.asarray(lift_coefficient, float), (self.n,)).copy()
@@ -50,7 +51,8 @@ class WireLoads:
         self._q, self._tmp = np.empty(self.n), np.empty(self.n)
 
     def __call__(self, wind_y: np.ndarray, wind_z: np.ndarray, wire_vy: np.ndarray,
-                 wire_vz: np.ndarray, out_fy: np.ndarray, out_fz: np.ndarray):
+                 wire_vz: np.ndarray, out_fy: np.ndarray, out_fz: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
         """Loads per unit length [N/m] from wind and wire velocities [m/s], each shape (n,).
 
         Args:
@@ -80,15 +82,17 @@ class WireLoads:
         return out_fy, out_fz
 
 
-def wire_loads_per_length(wind_y, wind_z, wire_vy, wire_vz, drag_coefficient,
-                          lift_coefficient, diameter_m, air_density_kg_m3: float = 1.225):
+def wire_loads_per_length(wind_y: ArrayLike, wind_z: ArrayLike, wire_vy: ArrayLike,
+                          wire_vz: ArrayLike, drag_coefficient: ArrayLike,
+                          lift_coefficient: ArrayLike, diameter_m: ArrayLike,
+                          air_density_kg_m3: float = 1.225) -> tuple[np.ndarray, np.ndarray]:
     """Allocating convenience form of `WireLoads`: returns (f_y, f_z) [N/m], shape (n,)."""
-    wind_y = np.atleast_1d(np.asarray(wind_y, float))
-    n = wind_y.size
+    wy = np.atleast_1d(np.asarray(wind_y, float))
+    n = wy.size
     loads = WireLoads(n, drag_coefficient, lift_coefficient, diameter_m, air_density_kg_m3)
     shape = (n,)
     args = [np.broadcast_to(np.asarray(a, float), shape) for a in (wind_z, wire_vy, wire_vz)]
-    return loads(wind_y, *args, np.empty(n), np.empty(n))
+    return loads(wy, args[0], args[1], args[2], np.empty(n), np.empty(n))
 
 
 def aerodynamic_damping(mean_speed_ms: float, drag_coefficient: float, diameter_m: float,

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+from numpy.typing import ArrayLike
 
 from pancat.catenary import elements
 
@@ -28,8 +29,8 @@ def full_dof(station: np.ndarray | int, wire: int, slope: bool = False) -> np.nd
     return DOFS_PER_STATION * station + 2 * wire + int(slope)
 
 
-def wire_matrices(station_x: np.ndarray, tension: float, mass_per_length,
-                  ei) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+def wire_matrices(station_x: np.ndarray, tension: float, mass_per_length: ArrayLike,
+                  ei: ArrayLike) -> tuple[sp.csr_matrix, sp.csr_matrix]:
     """Stiffness and consistent mass of one wire alone (2 DOFs per station).
 
     Args:

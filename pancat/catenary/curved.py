@@ -36,6 +36,7 @@ transitions (cant applied about the centre; the real track raises the outer rail
 from __future__ import annotations
 
 import dataclasses
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
@@ -45,20 +46,25 @@ from pancat.catenary.geometry import CatenaryGeometry
 from pancat.catenary.statics import solve_prescribed
 from pancat.errors import ModelError
 
+if TYPE_CHECKING:
+    from pancat.pantograph.track import TrackAlignment
 
-def canted_to_track(y_c: np.ndarray, z_c: np.ndarray, phi: np.ndarray):
+
+def canted_to_track(y_c: np.ndarray, z_c: np.ndarray, phi: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray]:
     """Canted-frame (stagger, height) [m] to track coordinates (y, z) [m]."""
     c, s = np.cos(phi), np.sin(phi)
     return y_c * c - z_c * s, y_c * s + z_c * c
 
 
-def track_to_canted(y: np.ndarray, z: np.ndarray, phi: np.ndarray):
+def track_to_canted(y: np.ndarray, z: np.ndarray, phi: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray]:
     """Track coordinates (y, z) [m] to the canted frame (stagger, height) [m]."""
     c, s = np.cos(phi), np.sin(phi)
     return y * c + z * s, -y * s + z * c
 
 
-def curved_geometry(geom: CatenaryGeometry, track) -> CatenaryGeometry:
+def curved_geometry(geom: CatenaryGeometry, track: TrackAlignment) -> CatenaryGeometry:
     """The design positions of `geom` on `track` (a `TrackAlignment`), track coordinates.
 
     The supports' contact-wire stagger comes from the track's segments where they give
@@ -78,7 +84,7 @@ def curved_geometry(geom: CatenaryGeometry, track) -> CatenaryGeometry:
                                messenger_support_y=ym)
 
 
-def curvature_loads(geom: CatenaryGeometry, track, tensions: tuple[float, float],
+def curvature_loads(geom: CatenaryGeometry, track: TrackAlignment, tensions: tuple[float, float],
                     load_matrix: sp.spmatrix) -> np.ndarray:
     """Fictitious lateral loads T kappa of both wires in the 4-DOF layout [N], (n_full,).
 
@@ -97,7 +103,8 @@ def curvature_loads(geom: CatenaryGeometry, track, tensions: tuple[float, float]
 
 
 def form_find_lateral_curved(k_lat_full: sp.spmatrix, geom: CatenaryGeometry,
-                             constrained: np.ndarray, load_full: np.ndarray):
+                             constrained: np.ndarray, load_full: np.ndarray
+                             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Lateral static shape under the curvature loads, wires held at every support.
 
     As `statics.form_find_lateral` with a load: returns (y_full (n_full,) [m, rad],

@@ -67,22 +67,19 @@ class SlackDroppers:
         self._mask = np.zeros(nd, dtype=bool)
         self._tol = 1e-9 * max(float(np.max(np.abs(preload_N), initial=0.0)), 1.0)
 
-    @property
-    def stored_entries(self) -> int:
-        """Number of stored entries of the precomputed solves (memory: 8 bytes each)."""
-        return sum(w[2].size for w in self.windows)
-
     def elongation(self, u: np.ndarray, out: np.ndarray) -> np.ndarray:
         """Dropper elongations b^T u [m] into out, shape (n_d,)."""
         np.take(u, self.mdof, out=out)
         np.take(u, self.cdof, out=self._gather)
-        return np.subtract(out, self._gather, out=out)
+        np.subtract(out, self._gather, out=out)
+        return out
 
     def elastic_force(self, u: np.ndarray, out: np.ndarray) -> np.ndarray:
         """Taut-model elastic force F0 + k b^T u [N] into out, shape (n_d,)."""
         self.elongation(u, out)
         np.multiply(out, self.k, out=out)
-        return np.add(out, self.f0, out=out)
+        np.add(out, self.f0, out=out)
+        return out
 
     def active_set(self, taut_force: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Slack set and removed compression for the taut model's dropper forces.

@@ -14,6 +14,7 @@ the compiled `pancat.catenary.ensemble.EnsembleIntegrator` (same API, `path` "re
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -36,7 +37,7 @@ class ReferenceEnsembleIntegrator:
 
     path = "reference"
 
-    def __init__(self, model: CatenaryModel, dt: float, statics: Sequence = (),
+    def __init__(self, model: CatenaryModel, dt: float, statics: Sequence[Any] = (),
                  scheme: str = "newmark", hht_alpha: float = -0.05,
                  slack_droppers: bool | None = None, flush_interval: int = 100,
                  path: str = "auto", integrators: Sequence[CatenaryIntegrator] | None = None):
@@ -58,7 +59,7 @@ class ReferenceEnsembleIntegrator:
     @property
     def time_s(self) -> float:
         """Time of the first member [s] (all members step together)."""
-        return self.members[0].time_s
+        return float(self.members[0].time_s)
 
     def member(self, k: int) -> CatenaryIntegrator:
         """Member k's integrator (readout API of `CatenaryIntegrator`)."""
@@ -73,7 +74,7 @@ class ReferenceEnsembleIntegrator:
         lateral = fy is not None and self._lateral
         for k, cat in enumerate(self.members):
             xs, zs = x[k].tolist(), fz[k].tolist()
-            ys = fy[k].tolist() if lateral else None
+            ys = fy[k].tolist() if lateral and fy is not None else None
             cat.set_point_loads(xs, zs, ys)
 
     def contact_wire(self, x: np.ndarray, out: np.ndarray) -> np.ndarray:

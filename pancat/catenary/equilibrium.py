@@ -10,7 +10,9 @@ caller keeps applying the same loads.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -36,7 +38,7 @@ class StaticState:
         design_residual: residual of the design state in the assembled model.
     """
 
-    u: dict
+    u: dict[str, np.ndarray]
     slack: np.ndarray
     dropper_force_N: np.ndarray
     residual: float
@@ -69,11 +71,12 @@ class StaticSolver:
         self.stencils = {(name, w): WireStencil(x, p.free_of_full, p.design_full, w)
                          for name, p in self._planes().items() for w in (0, 1)}
 
-    def _planes(self) -> dict:
+    def _planes(self) -> dict[str, Any]:
         m = self.model
         return {"vertical": m.vertical} | ({"lateral": m.lateral} if m.lateral else {})
 
-    def load_vectors(self, wire_loads=None, point_loads=()) -> dict:
+    def load_vectors(self, wire_loads: Mapping[Any, Any] | None = None,
+                     point_loads: Sequence[Any] = ()) -> dict[str, np.ndarray]:
         """Consistent load vectors per plane [N, N m], shapes (n,).
 
         Args:
@@ -102,11 +105,11 @@ class StaticSolver:
                     np.add.at(f[name], dofs[:k], vals[:k])
         return f
 
-    def _need(self, plane: str, nonzero) -> None:
+    def _need(self, plane: str, nonzero: object) -> None:
         if plane == "lateral" and nonzero and self.model.lateral is None:
             raise ValueError("lateral loads need a model built with planes='both'")
 
-    def solve(self, f: dict) -> StaticState:
+    def solve(self, f: dict[str, np.ndarray]) -> StaticState:
         """Static state under the load vectors f (from `load_vectors`)."""
         u = {name: self.factors[name].solve(fv) for name, fv in f.items()}
         nd = self.mdof.size
@@ -130,7 +133,7 @@ class StaticSolver:
         for name, fv in f.items():
             k = self._planes()[name].stiffness
             r = k @ u[name] - fv - (extra if name == "vertical" else 0.0)
-            res = max(res, float(np.linalg.norm(r) / max(np.linalg.norm(fv), 1e-300)))
+            res = max(res, float(np.linalg.norm(r)) / max(float(np.linalg.norm(fv)), 1e-300))
         return StaticState(u, slack, force, res if any(np.any(v) for v in f.values()) else 0.0,
                            self.model.static_residual)
 
@@ -140,7 +143,8 @@ class StaticSolver:
         return self.stencils[("vertical", 0)].evaluate(x, u, None)[0]
 
 
-def static_state(model: CatenaryModel, wire_loads=None, point_loads=()) -> StaticState:
+def static_state(model: CatenaryModel, wire_loads: Mapping[Any, Any] | None = None,
+                 point_loads: Sequence[Any] = ()) -> StaticState:
     """Static state of ``model`` under extra loads (see `StaticSolver.load_vectors`)."""
     solver = StaticSolver(model)
     return solver.solve(solver.load_vectors(wire_loads, point_loads))

@@ -47,7 +47,7 @@ TEMPERATURE_RANGE_C = (-50.0, 80.0)
 MAX_ICE_MM = 100.0
 
 
-def _ice_type(v) -> str | None:
+def _ice_type(v: object) -> str | None:
     return None if v in ICE_DENSITY_KG_M3 else f"must be one of {sorted(ICE_DENSITY_KG_M3)}"
 
 

@@ -10,17 +10,29 @@ nodal loads with a precomputed sparse matrix, in place (one sparse product).
 from __future__ import annotations
 
 from bisect import bisect_right
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
 
 from pancat.catenary import assembly as asm
 from pancat.catenary.elements import shape_functions, shape_slopes
+from pancat.kernels import NUMBA_AVAILABLE, njit
 
-try:  # in-place y += A x without allocating (SciPy's own kernel)
-    from scipy.sparse._sparsetools import csr_matvec as _csr_matvec
-except ImportError:  # pragma: no cover - fallback allocates
-    _csr_matvec = None
+
+@njit
+def csr_matvec_add(indptr: np.ndarray, indices: np.ndarray, data: np.ndarray,
+                   x: np.ndarray, y: np.ndarray) -> None:  # pragma: no cover - compiled
+    """y += A x in place for a CSR matrix A (indptr, indices, data), without allocating.
+
+    Each row's sum starts from y[i] and adds the row's entries in storage order, the same
+    order of operations as SciPy's own CSR kernel, so the result is the same to the bit.
+    """
+    for i in range(indptr.size - 1):
+        acc = y[i]
+        for k in range(indptr[i], indptr[i + 1]):
+            acc += data[k] * x[indices[k]]
+        y[i] = acc
 
 
 class WireStencil:
@@ -53,7 +65,8 @@ class WireStencil:
         h = self.h[e]
         return e, (x - self.x[e]) / h, h
 
-    def evaluate(self, x: float, u: np.ndarray, v: np.ndarray | None) -> tuple:
+    def evaluate(self, x: float, u: np.ndarray, v: np.ndarray | None
+                 ) -> tuple[float, float, float]:
         """(value [m], slope [-], rate [m/s]) at x: design + displacement u, velocity v.
 
         u and v are padded state vectors (index -1 reads 0), or v None for no motion.
@@ -70,7 +83,7 @@ class WireStencil:
         rate = 0.0 if v is None else n0 * v[d0] + n1 * v[d1] + n2 * v[d2] + n3 * v[d3]
         return float(value), float(slope), float(rate)
 
-    def point_load(self, x: float, force: float, dofs_out: list, values_out: list,
+    def point_load(self, x: float, force: float, dofs_out: list[int], values_out: list[float],
                    start: int) -> int:
         """Write the consistent nodal loads of force [N] at x into the lists from ``start``.
 
@@ -94,7 +107,7 @@ class DistributedLoad:
         out: the plane's load buffer, shape (n,), overwritten by `apply`.
     """
 
-    def __init__(self, load_matrix: dict, out: np.ndarray):
+    def __init__(self, load_matrix: dict[int, Any], out: np.ndarray) -> None:
         self.mats = {w: sp.csr_matrix(m) for w, m in load_matrix.items()}
         n_s = next(iter(self.mats.values())).shape[1]
         self.q = {w: np.zeros(n_s) for w in self.mats}
@@ -120,8 +133,7 @@ class DistributedLoad:
         for w, m in self.mats.items():
             if not self.active[w]:
                 continue
-            if _csr_matvec is None:  # pragma: no cover
+            if NUMBA_AVAILABLE:
+                csr_matvec_add(m.indptr, m.indices, m.data, self.q[w], self.out)
+            else:  # pragma: no cover - the plain-Python kernel would be slow: one product
                 self.out += m @ self.q[w]
-            else:
-                _csr_matvec(m.shape[0], m.shape[1], m.indptr, m.indices, m.data, self.q[w],
-                            self.out)

@@ -7,14 +7,19 @@ Uses `matplotlib.figure.Figure` directly (no pyplot, no display needed):
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from pancat.catenary import assembly as asm
 from pancat.catenary.indicators import ElasticityCurve
 from pancat.catenary.model import CatenaryModel
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
-def elasticity_figure(curve: ElasticityCurve, title: str = ""):
+
+def elasticity_figure(curve: ElasticityCurve, title: str = "") -> Figure:
     """Elasticity [mm/N] along the span, with mid-span, support and non-uniformity."""
     from matplotlib.figure import Figure
 
@@ -30,7 +35,7 @@ def elasticity_figure(curve: ElasticityCurve, title: str = ""):
     return fig
 
 
-def design_state_figure(model: CatenaryModel, span: int | None = None):
+def design_state_figure(model: CatenaryModel, span: int | None = None) -> Figure:
     """Heights of both wires with the droppers (top) and the stagger in plan (bottom)."""
     from matplotlib.figure import Figure
 

@@ -20,12 +20,17 @@ from __future__ import annotations
 
 import csv
 import math
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from pancat.errors import InputError
+
+if TYPE_CHECKING:
+    from pancat.catenary.imperfections import ProfileSection
 
 
 @dataclass(frozen=True)
@@ -41,6 +46,7 @@ class ContactSurfaceOffset:
     x0_m: float
     dx_m: float
     dz_m: np.ndarray
+    _rows: list[list[float]] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         dz = np.ascontiguousarray(np.atleast_2d(np.asarray(self.dz_m, dtype=float)))
@@ -53,7 +59,7 @@ class ContactSurfaceOffset:
 
     @property
     def n_members(self) -> int:
-        return self.dz_m.shape[0]
+        return int(self.dz_m.shape[0])
 
     def at(self, x: float, member: int = 0) -> tuple[float, float]:
         """(offset [m], its x-derivative [-]) at x [m] for one member (scalar fast path)."""
@@ -88,7 +94,7 @@ class ContactSurfaceOffset:
         return ContactSurfaceOffset(x0_m, dx_m, np.array(rows))
 
 
-def psd(section, n: np.ndarray) -> np.ndarray:
+def psd(section: ProfileSection, n: np.ndarray) -> np.ndarray:
     """Target one-sided PSD S(n) [m^2/(cycle/m)] at wavenumbers n [cycle/m], shape like n."""
     n = np.asarray(n, dtype=float)
     lo, hi = 1.0 / section.max_wavelength_m, 1.0 / section.min_wavelength_m
@@ -98,8 +104,8 @@ def psd(section, n: np.ndarray) -> np.ndarray:
     return np.where(inside, section.psd_level_m3 * (safe / n0) ** (-section.psd_exponent), 0.0)
 
 
-def synthesise_profile(section, length_m: float, rng: np.random.Generator, span_m: float,
-                       dropper_spacing_m: float) -> tuple[np.ndarray, np.ndarray]:
+def synthesise_profile(section: ProfileSection, length_m: float, rng: np.random.Generator,
+                       span_m: float, dropper_spacing_m: float) -> tuple[np.ndarray, np.ndarray]:
     """A random profile deviation on [0, length_m] (see module docstring).
 
     Returns:
@@ -118,9 +124,9 @@ def synthesise_profile(section, length_m: float, rng: np.random.Generator, span_
         d += np.fft.irfft(spectrum, n_fft)[:m]
     for amp_m, lam in ((section.span_amplitude_m, span_m),
                        (section.dropper_amplitude_m, dropper_spacing_m)):
-        phase = rng.uniform(0.0, 2.0 * math.pi)
+        phase0 = rng.uniform(0.0, 2.0 * math.pi)
         if amp_m > 0.0:
-            d += amp_m * np.cos(2.0 * math.pi * x / lam + phase)
+            d += amp_m * np.cos(2.0 * math.pi * x / lam + phase0)
     for h in section.harmonics:
         d += h.amplitude_m * np.cos(2.0 * math.pi * x / h.wavelength_m
                                     + math.radians(h.phase_deg))
@@ -134,7 +140,8 @@ def _deviation_check(d: float) -> str | None:
 def read_profile_csv(path: str | Path, length_m: float, max_gap_m: float,
                      field: str = "imperfections.profile.file",
                      columns: str = "position_m, height_deviation_m",
-                     check=_deviation_check) -> tuple[np.ndarray, np.ndarray]:
+                     check: Callable[[float], str | None] = _deviation_check
+                     ) -> tuple[np.ndarray, np.ndarray]:
     """A measured profile: CSV rows ``position_m, height_deviation_m`` (one header line).
 
     Args:
@@ -148,7 +155,8 @@ def read_profile_csv(path: str | Path, length_m: float, max_gap_m: float,
     path = Path(path)
     if not path.is_file():
         raise InputError(str(path), field, "profile file not found")
-    xs, ds = [], []
+    xs: list[float] = []
+    ds: list[float] = []
     with path.open(newline="") as fh:
         for lineno, row in enumerate(csv.reader(fh), start=1):
             if not row or (lineno == 1 and not _numeric(row[0])):

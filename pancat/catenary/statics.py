@@ -20,6 +20,7 @@ from it stays at rest.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -100,7 +101,7 @@ def contact_point_masses(spec: CatenarySpec, geom: CatenaryGeometry, arm_support
     return mc, mm
 
 
-def form_find_vertical(spec: CatenarySpec, geom: CatenaryGeometry, wires: dict,
+def form_find_vertical(spec: CatenarySpec, geom: CatenaryGeometry, wires: dict[str, Any],
                        arm_support: np.ndarray) -> VerticalDesign:
     """Vertical form-finding (see module docstring).
 

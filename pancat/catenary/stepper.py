@@ -47,8 +47,9 @@ class PlaneStepper:
         u0: initial displacement about the design state, shape (n,) or None.
     """
 
-    def __init__(self, mass_band, stiffness_band, dt, rayleigh, scheme, hht_alpha, u0=None,
-                 flush_interval=100):
+    def __init__(self, mass_band: np.ndarray, stiffness_band: np.ndarray, dt: float,
+                 rayleigh: tuple[float, float], scheme: str, hht_alpha: float,
+                 u0: np.ndarray | None = None, flush_interval: int = 100) -> None:
         al, be, ga = scheme_parameters(scheme, hht_alpha)
         ar, br = rayleigh
         self.n = n = mass_band.shape[1]
@@ -76,7 +77,7 @@ class PlaneStepper:
         if u0 is not None:
             self.u[:] = u0
 
-    def _coefficients(self, ar, br):
+    def _coefficients(self, ar: float, br: float) -> None:
         dt, al, be, ga, a0, cu = self.dt, self.al, self.beta, self.gamma, self.a0, self.cu
         ustar = np.array([1.0, dt, dt * dt * (0.5 - be)])
         vstar = np.array([0.0, 1.0, (1.0 - ga) * dt])

@@ -7,6 +7,8 @@ including stagger, z above rail); velocities [m/s]. Methods taking ``out`` fill 
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from pancat.catenary import assembly as asm
@@ -17,17 +19,17 @@ _WIRE = {"contact": asm.CONTACT, "messenger": asm.MESSENGER}
 class WireView:
     """Readouts of wire nodes, droppers and steady arms (see module docstring)."""
 
-    def __init__(self, model, steppers: dict):
+    def __init__(self, model: Any, steppers: dict[str, Any]) -> None:
         self._model, self._steppers = model, steppers
         n_s = model.geometry.station_x.size
         st = np.arange(n_s)
-        self._disp = {}
+        self._disp: dict[tuple[str, str], np.ndarray] = {}
         for plane, p in (("vertical", model.vertical), ("lateral", model.lateral)):
             if p is None:
                 continue
             for name, w in _WIRE.items():
                 self._disp[(plane, name)] = p.free_of_full[asm.full_dof(st, w)]
-        self._design = {}
+        self._design: dict[tuple[str, str], np.ndarray] = {}
         for name, w in _WIRE.items():
             self._design[("vertical", name)] = model.vertical.design_full[asm.full_dof(st, w)]
             self._design[("lateral", name)] = model.lateral_design_full[asm.full_dof(st, w)]
@@ -38,12 +40,12 @@ class WireView:
     @property
     def wire_x(self) -> np.ndarray:
         """x of the wire nodes (stations, both wires) [m], shape (n_s,)."""
-        return self._model.geometry.station_x
+        return np.asarray(self._model.geometry.station_x)
 
     @property
     def steady_arm_x(self) -> np.ndarray:
         """x of the steady arms [m], shape (n_arms,)."""
-        return self._model.geometry.station_x[self._arm_station]
+        return np.asarray(self._model.geometry.station_x[self._arm_station])
 
     def wire_state(self, wire: str, y: np.ndarray, z: np.ndarray, dy_dt: np.ndarray,
                    dz_dt: np.ndarray) -> None:

@@ -16,6 +16,7 @@ through the base point (`BasePerturbation` roll centre 0 m below it).
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -27,19 +28,25 @@ from pancat.pantograph.base_motion import (
 )
 from pancat.pantograph.path import PathState
 
+if TYPE_CHECKING:
+    from pancat.config import BasePerturbationSection
+    from pancat.pantograph.wrapper import Pantograph
+
+
 RAMP_PERIODS = 1.0
 """Periods over which the perturbation amplitude ramps up from 0 [-] (smooth start)."""
 SAMPLES_PER_PERIOD = 40
 """Spline knots per period of the perturbation [-] (cubic: 1e-5 relative error)."""
 
 
-def section_is_on(section) -> bool:
+def section_is_on(section: BasePerturbationSection) -> bool:
     """Whether a `BasePerturbationSection` moves the base at all."""
-    return (section.lateral_amplitude_m > 0 or section.bounce_amplitude_m > 0
+    return bool(section.lateral_amplitude_m > 0 or section.bounce_amplitude_m > 0
             or section.roll_amplitude_deg > 0)
 
 
-def sinusoidal_perturbation(section, duration_s: float, source: str | None = None):
+def sinusoidal_perturbation(section: BasePerturbationSection, duration_s: float,
+                            source: str | None = None) -> BasePerturbation:
     """`BasePerturbation` of a scenario section over `[0, duration_s]` [s] (ramped sines)."""
     f = section.frequency_hz
     n = max(int(math.ceil(duration_s * f * SAMPLES_PER_PERIOD)) + 1, 8)
@@ -62,8 +69,8 @@ class BaseSway:
         base_height_m, base_lateral_m: the base point's rest position [m].
     """
 
-    def __init__(self, panto, perturbation: BasePerturbation, speed_m_per_s: float,
-                 base_height_m: float, base_lateral_m: float = 0.0):
+    def __init__(self, panto: Pantograph, perturbation: BasePerturbation, speed_m_per_s: float,
+                 base_height_m: float, base_lateral_m: float = 0.0) -> None:
         self.perturbation = perturbation
         self.loading = InertialLoading(panto)
         self._position = np.array([0.0, base_lateral_m, base_height_m])

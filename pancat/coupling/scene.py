@@ -10,12 +10,14 @@ so recorders call it at their display rate only (`StepState.geometry`).
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from pancat.recorders.base import SceneGeometry
 
 
-def scene_geometry(loop) -> SceneGeometry:
+def scene_geometry(loop: Any) -> SceneGeometry:
     """The current `SceneGeometry` of a `CoSimulation` (world frame, see module docstring)."""
     from pancat.pantograph.visual import body_poses
 
@@ -45,7 +47,7 @@ WIND_ARROW_HEIGHT_M = 0.5
 """Wind arrows are drawn this far above each pantograph's contact point [m]."""
 
 
-def _wind_arrows(loop) -> dict:
+def _wind_arrows(loop: Any) -> dict[str, Any]:
     """Lateral wind met by each pantograph, drawn above its contact point (wind runs)."""
     if loop.hooks.wind_seen is None:
         return {}
@@ -56,7 +58,7 @@ def _wind_arrows(loop) -> dict:
     return {"wind_points": pts, "wind_vectors": vec}
 
 
-def _moved(poses: dict, motion, x_train: float) -> dict:
+def _moved(poses: dict[str, Any], motion: Any, x_train: float) -> dict[str, Any]:
     """Train-frame body poses carried by a `FrameMotion`, relative to (x_train, 0, 0)."""
     import mujoco
 
@@ -70,7 +72,7 @@ def _moved(poses: dict, motion, x_train: float) -> dict:
     return out
 
 
-def pantograph_meshes(loop) -> dict:
+def pantograph_meshes(loop: Any) -> dict[str, Any]:
     """Visual mesh of every pantograph body, {"<pantograph>/<body>": trimesh.Trimesh}."""
     from pancat.pantograph.visual import body_meshes
 

@@ -39,6 +39,7 @@ from pancat.catenary.loads import WireStencil
 from pancat.coupling.contact_geometry import strip_contact_point
 from pancat.coupling.cosim import CoupledPantograph
 from pancat.errors import InputError
+from pancat.log import get_logger
 
 RAISING_GAP_M = 0.05
 """Gap below the static wire at which a raising transient starts [m] (chosen: a few
@@ -90,6 +91,9 @@ def default_base_height(panto, model, x_m: float, law, static_force_N: float) ->
     return z_design + static_penetration(law, static_force_N) - panto.working_height_m
 
 
+_log = get_logger(__name__)
+
+
 @dataclass
 class StaticStart:
     """The static state a run starts from.
@@ -109,17 +113,8 @@ class StaticStart:
     strip_x_m: list[float]
     wire_z_m: list[float]
     penetration_m: list[float]
-    _solver: StaticSolver
     force_N: list[float]
     nominal_height_m: list[float]
-
-    def __post_init__(self) -> None:
-        self._u = np.append(self.state.u["vertical"], 0.0)
-        self._stencil = self._solver.stencils[("vertical", 0)]
-
-    def wire_z(self, x_m: float) -> float:
-        """Static contact-wire height [m] at x [m] (scalar, for recordings)."""
-        return self._stencil.evaluate(x_m, self._u, None)[0]
 
 
 def static_slope(panto) -> float:
@@ -172,6 +167,9 @@ def settle_in_contact(panto, law, wire_y_m: float, wire_z_m: float, force_N: flo
     settled = law.force(c.penetration_m, 0.0)
     kept = abs(settled - force_N) <= SETTLE_TOLERANCE * force_N
     if not kept:
+        _log.warning("static start: the settling in contact was discarded (settled force "
+                     "%.1f N, expected %.1f N, beyond %.0f %%): the run starts from the "
+                     "assembled pose", settled, force_N, 100 * SETTLE_TOLERANCE)
         d.qpos[:] = saved
     d.qvel[:] = 0.0
     panto.ext_wrench[:] = ext
@@ -236,7 +234,7 @@ def static_start(model, pantographs: list[CoupledPantograph], law, start_x_m: fl
         xs = new
     pens = [-RAISING_GAP_M if raising else static_penetration(law, f + s)
             for f, s in zip(forces, extra, strict=True)]
-    return StaticStart(state, xs, zs, pens, solver, forces, nominal)
+    return StaticStart(state, xs, zs, pens, forces, nominal)
 
 
 def static_wire_y(solver: StaticSolver, state: StaticState, x: float) -> float:

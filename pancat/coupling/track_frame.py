@@ -30,12 +30,19 @@ kappa/2 = 0.1 mm at R = 4 km).
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from pancat.constants import GRAVITY_MS2
 from pancat.pantograph.base_motion import FrameMotion, InertialLoading, frame_motion
 from pancat.pantograph.path import PathState, build_path_database
+
+if TYPE_CHECKING:
+    from pancat.pantograph.track import TrackAlignment
+    from pancat.pantograph.wrapper import Pantograph
+
 
 GRAVITY = GRAVITY_MS2  # [m/s^2], the one gravity of pancat (pancat.constants)
 """Gravity of the inertial loading [m/s^2] (`base_motion.GRAVITY_WORLD`)."""
@@ -56,13 +63,15 @@ class _Roll:
     def set(self, eta: float, deta: float, ddeta: float) -> None:
         self.pos[2], self.rate[2], self.acc[2] = eta, deta, ddeta
 
-    def at(self, time: float):
+    def at(self, time: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return self.pos, self.rate, self.acc
 
 
-def uncompensated_acceleration(speed_m_per_s: float, kappa, phi):
+def uncompensated_acceleration(speed_m_per_s: float, kappa: ArrayLike, phi: ArrayLike
+                               ) -> np.ndarray:
     """a_q = V^2 kappa cos(phi) + g sin(phi) [m/s^2] in the canted track plane (> 0 left)."""
-    return speed_m_per_s**2 * np.asarray(kappa) * np.cos(phi) + GRAVITY * np.sin(phi)
+    return np.asarray(speed_m_per_s**2 * np.asarray(kappa) * np.cos(phi)
+                      + GRAVITY * np.sin(phi))
 
 
 class TrackFrame:
@@ -77,9 +86,10 @@ class TrackFrame:
         roll_centre_height_m: carbody roll centre above the rail plane [m].
     """
 
-    def __init__(self, panto, alignment, speed_m_per_s: float, base_height_m: float,
+    def __init__(self, panto: Pantograph, alignment: TrackAlignment, speed_m_per_s: float,
+                 base_height_m: float,
                  base_lateral_m: float = 0.0, flexibility: float = 0.0,
-                 roll_centre_height_m: float = 0.5):
+                 roll_centre_height_m: float = 0.5) -> None:
         self.alignment, self.speed = alignment, float(speed_m_per_s)
         self.flexibility = float(flexibility)
         self.loading = InertialLoading(panto)
@@ -99,7 +109,7 @@ class TrackFrame:
         self._s0, self._step = float(s[0]), self.path.step
         self._last = s.size - 2
 
-    def _tabulate(self, y_b: float, h_b: float, c_z: float, g0) -> np.ndarray:
+    def _tabulate(self, y_b: float, h_b: float, c_z: float, g0: np.ndarray) -> np.ndarray:
         """Rows over the path's s: the frame in track coordinates (R, o - (s, 0, 0), v,
         omega) and its inertial loads in its own axes (dg, w, dw), and whether those are
         nonzero near the row, shape (n, 28)."""
@@ -147,7 +157,7 @@ class TrackFrame:
         u = (s - self._s0) / self._step
         i = min(max(int(u), 0), self._last)
         a, b = self._table[i], self._table[i + 1]
-        return a + (u - i) * (b - a)
+        return np.asarray(a + (u - i) * (b - a))
 
     def _interp(self, s: float, v: np.ndarray) -> float:
         return float(np.interp(s, self._s, v))
@@ -156,7 +166,7 @@ class TrackFrame:
         """(cant angle phi, carbody roll eta) [rad] at the base position s [m]."""
         return self._interp(s, self._phi), self._interp(s, self._eta)
 
-    def _track_and_world(self, s: float):
+    def _track_and_world(self, s: float) -> tuple[PathState, Any]:
         v = self.speed
         phi, eta = self.roll_angles(s)
         dphi, deta = self._interp(s, self._dphi), self._interp(s, self._deta)

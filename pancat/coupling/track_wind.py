@@ -21,6 +21,7 @@ track's start direction (sin(beta) = 0) has no lateral field to turn and is refu
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -31,21 +32,23 @@ from pancat.errors import InputError
 class _TurnedLateral:
     """A `wind.NodeWind` whose lateral component is scaled per station."""
 
-    def __init__(self, node_wind, factor: np.ndarray):
+    def __init__(self, node_wind: Any, factor: np.ndarray) -> None:
         self._node_wind, self.factor = node_wind, factor
 
-    def __call__(self, t_s, out_y, out_z):
+    def __call__(self, t_s: float, out_y: np.ndarray, out_z: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
         self._node_wind(t_s, out_y, out_z)
         out_y *= self.factor
         return out_y, out_z
 
-    def __getattr__(self, name: str):  # the field's grid, for the compiled wind path
+    def __getattr__(self, name: str) -> Any:  # the field's grid, for the compiled wind path
         if name.startswith("__") or name == "_node_wind":
             raise AttributeError(name)
         return getattr(self._node_wind, name)
 
 
-def curve_wind_hooks(hooks, scenario, model, pantographs, alignment):
+def curve_wind_hooks(hooks: Any, scenario: Any, model: Any, pantographs: Any,
+                     alignment: Any) -> Any:
     """The wind hooks of `make_wind_hooks` turned to the track's heading (module doc).
 
     Args:
@@ -76,7 +79,8 @@ def curve_wind_hooks(hooks, scenario, model, pantographs, alignment):
     return out
 
 
-def _turn_pantograph_wind(coupling, scenario, pantographs, alignment) -> None:
+def _turn_pantograph_wind(coupling: Any, scenario: Any, pantographs: Any,
+                          alignment: Any) -> None:
     from pancat.coupling.wind_coupling import pantograph_positions
     from pancat.coupling.wind_pantograph import PantographWind
     from wind.cx_coefficients import load_cx_coefficients

@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import os
 import sys
+from collections.abc import Callable
+from typing import Any
 
 PATHS = ("auto", "kernel", "reference")
 ENV_VAR = "PANCAT_COMPUTE_PATH"
@@ -40,19 +42,19 @@ def warn_once(key: str, message: str) -> None:
 try:
     import numba as _numba
     from numba.core import config as _numba_config
-    NUMBA_AVAILABLE = not _numba_config.DISABLE_JIT
+    NUMBA_AVAILABLE = not getattr(_numba_config, "DISABLE_JIT", False)
     if not NUMBA_AVAILABLE:
         warn_once("numba", "NUMBA_DISABLE_JIT is set: compiled kernels are off, using the "
                            "reference (LAPACK/BLAS) path")
 except ImportError:  # pragma: no cover - exercised in a subprocess by the tests
-    _numba = None
+    _numba = None  # type: ignore[assignment]
     NUMBA_AVAILABLE = False
     warn_once("numba", "numba is not installed: using the reference (LAPACK/BLAS) path")
 
 _cache_ok = True
 
 
-def njit(func=None, **options):
+def njit(func: Callable[..., Any] | None = None, **options: Any) -> Any:
     """Compile ``func`` with numba (``cache=True, nogil=True`` unless given), see module doc.
 
     Usable bare (``@njit``) or with numba options (``@njit(boundscheck=False)``). Without

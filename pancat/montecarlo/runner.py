@@ -56,7 +56,7 @@ def run_members(scenarios: Sequence, progress: Callable[[int, int], None] | None
     try:
         from pancat.simulation import run_ensemble
     except ImportError:
-        run_ensemble = None
+        run_ensemble = None  # type: ignore[assignment]
     done = len(scenarios) - len(built)
     if run_ensemble is not None and built:
         try:
@@ -67,7 +67,7 @@ def run_members(scenarios: Sequence, progress: Callable[[int, int], None] | None
         if results is not None:
             for (i, sc, _), res in zip(built, results, strict=True):
                 out[i] = _result(sc, res)
-            return out
+            return _complete(out)
     from pancat.simulation import run_scenario
 
     for i, sc, model in built:
@@ -78,7 +78,15 @@ def run_members(scenarios: Sequence, progress: Callable[[int, int], None] | None
         done += 1
         if progress is not None:
             progress(done, len(scenarios))
-    return out
+    return _complete(out)
+
+
+def _complete(out: list[MemberResult | None]) -> list[MemberResult]:
+    """The members' results once every slot is filled."""
+    missing = [i for i, r in enumerate(out) if r is None]
+    if missing:
+        raise RuntimeError(f"members {missing} have no result")
+    return [r for r in out if r is not None]
 
 
 def stacked_offsets(models: Sequence):

@@ -176,7 +176,8 @@ class InertialLoading:
         self.apply_in_frame(np.asarray(dg, float), np.asarray(rt @ motion.omega, float),
                             np.asarray(rt @ motion.omega_dot, float))
 
-    def apply_in_frame(self, dg, w, dw, loaded: bool | None = None) -> None:
+    def apply_in_frame(self, dg: np.ndarray, w: np.ndarray, dw: np.ndarray,
+                       loaded: bool | None = None) -> None:
         """Write the loads of a frame given in its own axes: the effective gravity's
         change dg = g_T - g_0 [m/s^2], the angular velocity w [rad/s] and acceleration
         dw [rad/s^2], float arrays of shape (3,); after step1. `loaded` says whether any
@@ -193,7 +194,7 @@ class InertialLoading:
             self._fill(dg, w, dw)
         panto.sync_wrenches()
 
-    def _compiled_fill(self, dg, w, dw) -> None:
+    def _compiled_fill(self, dg: np.ndarray, w: np.ndarray, dw: np.ndarray) -> None:
         """`inertial_wrenches`; if numba cannot compile it, say so once and use `_fill`."""
         try:
             inertial_wrenches(dg, w, dw, self._xipos, self._cvel, self._ximat, self._root,

@@ -21,6 +21,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from pancat.errors import InputError
 
@@ -138,9 +139,12 @@ class TrackAlignment:
     line's last stations may lie past the run; they never carry a pantograph).
     """
 
-    def __init__(self, segments, staggers=None, source: str = "alignment"):
+    def __init__(self, segments: Sequence[Segment],
+                 staggers: Sequence[Sequence[float] | None] | None = None,
+                 source: str = "alignment") -> None:
         self.segments = list(segments)
-        self.staggers = list(staggers) if staggers is not None else [None] * len(segments)
+        self.staggers: list[Sequence[float] | None] = (
+            list(staggers) if staggers is not None else [None] * len(self.segments))
         self.source = source
         if not self.segments:
             raise InputError(source, "track.segments", "at least one segment")
@@ -148,19 +152,13 @@ class TrackAlignment:
         self.ends = np.cumsum([seg.length for seg in self.segments])
         self.length = float(self.ends[-1])
 
-    def profiles(self, s) -> tuple[np.ndarray, np.ndarray]:
+    def profiles(self, s: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Curvature [1/m] (> 0 left) and cant angle [rad] at s [m], shapes like s."""
-        s = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
-        return _profiles(self.segments, s)
-
-    @property
-    def is_straight_level(self) -> bool:
-        """Whether the whole alignment is straight and level (no curve, no cant)."""
-        return all(seg.kind == "straight" and seg.cant == 0.0 for seg in self.segments)
+        return _profiles(self.segments, np.clip(np.asarray(s, dtype=float), 0.0, self.length))
 
     def segment_of(self, s: float) -> int:
         """Index of the segment s [m] lies on (the last one past the end)."""
-        return int(min(np.searchsorted(self.ends, s, side="right"), len(self.segments) - 1))
+        return min(int(np.searchsorted(self.ends, s, side="right")), len(self.segments) - 1)
 
     def support_stagger(self, support_x: np.ndarray, default: np.ndarray) -> np.ndarray:
         """Stagger at each support [m]: its segment's list (cycled), or `default`."""
@@ -175,17 +173,17 @@ class TrackAlignment:
                 counts[seg] = n + 1
         return out
 
-    def path_points(self, spacing: float = 1.0):
+    def path_points(self, spacing: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(arc [m] (n,), centre-line points at rail level [m] (n, 3), cant angle [rad] (n,))."""
         arc, pts, _, cant = alignment_points(self.segments, spacing)
         return arc, pts, cant
 
-    def heading(self, s) -> np.ndarray:
+    def heading(self, s: ArrayLike) -> np.ndarray:
         """Heading psi [rad] of the centre line at s [m] from +x (> 0 turned left)."""
         fine = np.linspace(0.0, self.length, int(math.ceil(self.length / 0.5)) + 1)
         kappa, _ = _profiles(self.segments, fine)
         psi = np.concatenate(([0.0], np.cumsum(0.5 * (kappa[1:] + kappa[:-1])
                                                * np.diff(fine))))
-        s = np.asarray(s, dtype=float)
-        beyond = np.maximum(s - self.length, 0.0) * kappa[-1]
-        return np.interp(s, fine, psi) + beyond
+        sa = np.asarray(s, dtype=float)
+        beyond = np.maximum(sa - self.length, 0.0) * kappa[-1]
+        return np.asarray(np.interp(sa, fine, psi) + beyond)

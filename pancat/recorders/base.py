@@ -97,7 +97,8 @@ class StepState:
         """A state of zeros for `n_pantographs` and `n_supports` (0: no support array)."""
         z = [np.zeros(n_pantographs) for _ in range(6)]
         sup = np.zeros(n_supports) if n_supports else None
-        return cls(*z, support_uplift_m=sup, dewired=np.zeros(n_pantographs, bool))
+        return cls(z[0], z[1], z[2], z[3], z[4], z[5], support_uplift_m=sup,
+                   dewired=np.zeros(n_pantographs, bool))
 
 
 @dataclass

@@ -64,5 +64,6 @@ class FileRecorder:
 
     def _write(self, result: RunEnd, folder: Path) -> None:
         self.memory.on_end(result)
+        assert self.memory.summary is not None  # set by on_end
         self.written = write_run_folder(folder, self.memory.series, self.memory.summary,
                                         csv=self.csv, plots=self.plots, parquet=self.parquet)

@@ -80,7 +80,8 @@ class RerunRecorder:
         n = meta.n_steps // self.interval_steps + 1
         self._t = np.empty(n)
         self._scalars = {c: np.empty((n, len(meta.pantographs))) for c in _CHANNELS}
-        self._count, self._frames, self.geometry_frames = 0, [], 0
+        self._count, self.geometry_frames = 0, 0
+        self._frames: list[Any] = []
         self._log_static(meta)
 
     def _log_static(self, meta: RunMeta) -> None:

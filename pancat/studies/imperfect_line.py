@@ -25,6 +25,7 @@ import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from pancat.config import load_scenario
 
@@ -35,7 +36,7 @@ IMPERFECTIONS = ["imperfections.dropper_length_sd_m=0.003", "imperfections.trunc
                  "imperfections.profile.min_wavelength_m=1.0",
                  "imperfections.profile.max_wavelength_m=60.0"]
 STATISTICS = ("std_force_N", "max_uplift_support_mm", "stat_max_N", "stat_min_N")
-SIZES = {
+SIZES: dict[str, dict[str, Any]] = {
     "small": {"seeds": 3, "en50318_300": ["catenary.spans=3", "run.length_m=170",
                                           "analysis.spans=[2, 2]"],
               "pombo2009_d": ["catenary.spans=5", "run.start_m=54", "run.length_m=80",

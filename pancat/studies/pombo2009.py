@@ -109,7 +109,7 @@ def _figures(out: Path, scenarios: dict, series: dict, summaries: dict) -> list[
     x1 = float(inside[min(DETAIL_SPANS, inside.size - 1)]) if inside.size > 1 \
         else float(window[1])
     files = [plot_overlay(series, out / "detail.png", x_range_m=(x0, x1),
-                          support_x_m=supports,
+                          support_x_m=supports.tolist(),
                           title="contact force between four registration arms"),
              plot_force_spectrum(series, out / "spectrum.png", window_m=window)]
     windy = [k for k in series if "both" in k]

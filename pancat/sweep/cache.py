@@ -26,6 +26,7 @@ import dataclasses
 import math
 from collections import OrderedDict
 from collections.abc import Sequence
+from typing import Any
 
 from pancat.resources import data_dir, resolve_named_file
 
@@ -39,7 +40,7 @@ _FIELDS: OrderedDict[tuple, object] = OrderedDict()
 _STATS = {"hits": 0, "misses": 0, "field_hits": 0, "field_misses": 0}
 
 
-def _lru_get(cache: OrderedDict, key: tuple, build, limit: int, stat: str) -> tuple[object, bool]:
+def _lru_get(cache: OrderedDict, key: tuple, build, limit: int, stat: str) -> tuple[Any, bool]:
     if key in cache:
         cache.move_to_end(key)
         _STATS[f"{stat}hits"] += 1
@@ -59,7 +60,7 @@ def line_key(scenario) -> tuple:
     return (str(path.resolve()), path.stat().st_mtime_ns, sec.spans)
 
 
-def cached_model(scenario) -> tuple[object, bool]:
+def cached_model(scenario) -> tuple[Any, bool]:
     """The scenario's catenary model from this process's cache (built on a miss).
 
     Returns:
@@ -96,7 +97,7 @@ def plan_shared_wind(scenarios: Sequence) -> list[float | None]:
     return [None if k is None else longest[k] + DURATION_MARGIN_S for k in keys]
 
 
-def shared_field(scenario, geometry, duration_s: float) -> tuple[object, bool]:
+def shared_field(scenario, geometry, duration_s: float) -> tuple[Any, bool]:
     """The run's part of the shared field of `duration_s` [s] (generated on a miss).
 
     Returns:

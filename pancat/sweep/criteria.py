@@ -73,7 +73,7 @@ class Criterion:
 
         NaN margin if any pantograph's value is missing (a missing value is not a pass).
         """
-        best = None
+        best: tuple[float, float, float] | None = None
         for view in pantograph_views(summary):
             m = self.view_margin(view)
             row = (self.value(view), self.limit(view), m)
@@ -81,6 +81,8 @@ class Criterion:
                 return row
             if best is None or m < best[2]:
                 best = row
+        if best is None:
+            raise ValueError("the summary has no pantograph")
         return best
 
     def margin(self, summary: Mapping[str, Any]) -> float:

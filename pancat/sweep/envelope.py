@@ -64,11 +64,10 @@ def case_rows(cases: Sequence[SweepCase], records: Mapping[str, dict],
         row["run_status"] = summary.get("status") if summary else ""
         row["error"] = (rec.get("error") or {}).get("message", "") if rec else ""
         for crit in criteria:
-            ok = summary is not None
-            value, limit, m = crit.evaluate(summary) if ok else (math.nan,) * 3
+            value, limit, m = crit.evaluate(summary) if summary is not None else (math.nan,) * 3
             row[f"{crit.name}_value"], row[f"{crit.name}_limit"] = value, limit
             row[f"{crit.name}_margin"] = m
-            row[f"{crit.name}_pass"] = crit.passes(m) if ok else None
+            row[f"{crit.name}_pass"] = crit.passes(m) if summary is not None else None
         rows.append(row)
     return rows
 

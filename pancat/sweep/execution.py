@@ -211,7 +211,9 @@ def _records_of(fut, members: Sequence[SweepCase]) -> list[dict] | None:
                 return None
             return [lost_case_record(c, exc) for c in members]
     if fut.status in ("error", "cancelled"):
-        return [_record_of(fut, c) for c in members]
+        records = [_record_of(fut, c) for c in members]
+        done = [r for r in records if r is not None]
+        return done if len(done) == len(records) else None  # else pending again
     return None
 
 

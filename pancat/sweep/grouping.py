@@ -46,7 +46,7 @@ def ensemble_key(scenario) -> tuple:
     try:
         from pancat.simulation import ensemble_key as key
     except ImportError:
-        key = None
+        key = None  # type: ignore[assignment]
     if key is not None:
         return key(scenario)
     from pancat.coupling.setup import scenario_planes
@@ -152,7 +152,8 @@ def run_ensemble_cases(cases: Sequence[SweepCase], out_dirs: Sequence[Path | Non
 
     scenarios = [c.scenario for c in cases]
     model, hit = cached_model(scenarios[0])
-    fields, wind = [], []
+    fields: list[Any] = []
+    wind: list[str] = []
     for c in cases:
         if c.wind_field_duration_s is None:
             fields.append(None)

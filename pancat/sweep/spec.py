@@ -221,7 +221,7 @@ def load_sweep(path: str | Path) -> SweepSpec:
         cases = tuple(dataclasses.replace(c, wind_field_duration_s=d)
                       for c, d in zip(cases, durations, strict=True))
     inputs = {label: _sha256(p) for label, p in reached_files(path, cases).items()}
-    return SweepSpec(src, raw.title, _sha256(path), _sha256(Path(base_scenario.source)),
+    return SweepSpec(src, raw.title, _sha256(path), _sha256(Path(str(base_scenario.source))),
                      _calm_twins(cases), criteria, raw.aggregate, seeds, raw.ensemble_size,
                      inputs)
 
@@ -233,10 +233,7 @@ def reached_files(sweep_path: Path, cases: tuple[SweepCase, ...]) -> dict[str, P
     Raises:
         InputError: a named file that does not exist (naming the sweep and the case).
     """
-    from pancat.pantograph.loading import resolve_model_path
-    from pancat.prerun import force_files_folder
-    from pancat.resources import data_dir
-    from wind.force_files import TABLE4_FILES
+    from pancat.provenance import scenario_input_files
 
     out = {f"sweep file: {Path(sweep_path).resolve()}": Path(sweep_path)}
     seen: set[tuple] = set()
@@ -248,14 +245,7 @@ def reached_files(sweep_path: Path, cases: tuple[SweepCase, ...]) -> dict[str, P
             continue
         seen.add(key)
         try:
-            files = [("scenario", Path(sc.source)),
-                     ("catenary", resolve_named_file(sc.catenary.name, data_dir("catenaries"),
-                                                     ".toml", "catenary"))]
-            files += [("pantograph model", resolve_model_path(p.model)) for p in sc.pantographs]
-            if key[3] is not None:
-                folder = force_files_folder(sc)
-                files += [("force file", folder / n) for n in TABLE4_FILES.values()
-                          if (folder / n).is_file()]
+            files = scenario_input_files(sc)
         except InputError as exc:
             raise InputError(str(sweep_path), c.case_id, str(exc)) from None
         for role, p in files:
@@ -293,7 +283,7 @@ def _points(raw: SweepFile, base: Scenario, source: str
         axes = (g.speed_kmh, g.wind_speed_ms, g.turbulence_u or [tu0], g.direction_deg or [dir0])
         return [("grid", tuple(float(a) for a in pt), ()) for pt in itertools.product(*axes)]
     out = []
-    for i, table in enumerate(raw.cases):
+    for i, table in enumerate(raw.cases or []):
         c = from_mapping(CaseSection, table, source=source, path=f"cases[{i}]")
         out.append((f"cases[{i}]", (c.speed_kmh, c.wind_speed_ms,
                                     tu0 if c.turbulence_u is None else c.turbulence_u,

@@ -27,11 +27,15 @@ def run_validation(name: str, out_dir: str | Path, quiet: bool = False,
         raise InputError(name, None, f"unknown validation (known: {', '.join(VALIDATIONS)})")
     from pancat.results.summary import atomic_write_text, json_ready
     from pancat.runs import progress_bar
-    from pancat.validation.en50318 import validate_en50318, validation_scenarios
+    from pancat.validation.en50318 import (
+        ValidationReport,
+        validate_en50318,
+        validation_scenarios,
+    )
 
     out = Path(out_dir)
     validation_scenarios((250, 300), overrides, numerical_only=True)  # before any run
-    report = None
+    report: ValidationReport | None = None
     for v in (250, 300):
         with progress_bar(f"EN 50318 {v} km/h", 597.0 / (v / 3.6), quiet) as progress:
             part = validate_en50318((v,), out, overrides=overrides, progress=progress)
@@ -40,6 +44,8 @@ def run_validation(name: str, out_dir: str | Path, quiet: bool = False,
         else:
             report.checks.extend(part.checks)
             report.summaries.update(part.summaries)
+    if report is None:  # pragma: no cover - the loop always runs
+        raise RuntimeError("no validation speed")
     atomic_write_text(out / "validation.md",
                       "# EN 50318:2002 reference model\n\n" + report.table() + "\n")
     atomic_write_text(out / "validation.json",

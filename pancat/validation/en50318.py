@@ -144,9 +144,9 @@ def validation_scenarios(speeds: Sequence[int] = (250, 300), overrides: Sequence
             raise ValueError(f"EN 50318:2002 gives bands at 250 and 300 km/h, not {v}")
         scenario = load_scenario(f"en50318_{v}", list(overrides))
         health = check_scenario(scenario)
-        for item in health.items:
-            if item.grade != "validated":
-                raise InputError("--set", item.field, f"{item.note}: outside the validated "
+        for hi in health.items:
+            if hi.grade != "validated":
+                raise InputError("--set", hi.field, f"{hi.note}: outside the validated "
                                  "range; a validation runs at the validated settings or "
                                  "finer")
         out[v] = scenario
