@@ -1,13 +1,14 @@
 # Two entry points for a fresh machine (Python 3.11, pip, a C compiler):
 #   make demo   installs pancat into .venv and runs the main job on the embedded defaults
-#   make test   installs the test extras into .venv and runs the whole test suite
-# Also: make lint (ruff + mypy), make docs (the site, offline, --strict), make bench.
+#   make test   installs the test extras into .venv, runs the linters (ruff, mypy: seconds
+#               with a warm cache) and then the whole test suite
+# Also: make lint (ruff + mypy alone), make docs (the site, offline, --strict), make bench.
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 OUT    ?= runs
 
-.PHONY: demo test lint docs bench clean
+.PHONY: demo test lint lint-only docs bench clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -19,10 +20,14 @@ demo: $(BIN)/python
 
 test: $(BIN)/python
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
+	$(MAKE) --no-print-directory lint-only
 	OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MPLBACKEND=Agg $(BIN)/python -m pytest -q
 
 lint: $(BIN)/python
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
+	$(MAKE) --no-print-directory lint-only
+
+lint-only:
 	$(BIN)/ruff check pancat wind tests benchmarks docs/gen_pages.py
 	$(BIN)/mypy
 

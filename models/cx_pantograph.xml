@@ -11,6 +11,7 @@
   </default>
   <worldbody>
     <site name="train_frame" pos="0 0 0"/>
+    <!-- base: Pombo et al. 2009 Table 1 row 1 (mass, inertias; pose from the Table 1 fit, cx_geometry.assemble_planar); Table 3 spring ends: raising_spring -->
     <body name="base" pos="0 0 1.709069" quat="1 0 -0 0">
       <inertial pos="0 0 0" mass="32.65" diaginertia="2.76 4.87 2.31"/>
       <site name="base_com" pos="0 0 0"/>
@@ -19,6 +20,7 @@
       <site name="raising_spring_i" pos="0.57 0 0"/>
       <site name="load_low_lever" pos="-0.2 0 0.132"/>
       <geom name="base_visual" class="visual" type="box" size="0.45 0.35 0.06" pos="0.1 0 0.07"/>
+      <!-- lower_arm: Pombo et al. 2009 Table 1 row 2 (mass, inertias; pose from the Table 1 fit, cx_geometry.assemble_planar); joint RJ1 at its Table 2 points; Table 3 spring ends: raising_spring -->
       <body name="lower_arm" pos="0.565442031105 0 0.424106268239" quat="0.983225785766 0 -0.182392582646 0">
         <inertial pos="0 0 0" mass="32.18" diaginertia="0.31 10.43 10.65"/>
         <joint name="raising" class="planar" pos="-0.82 0 0"/>
@@ -30,6 +32,7 @@
         <site name="load_lower_arm" pos="0 0 0"/>
         <site name="load_knee_joint" pos="0.82 0 0"/>
         <geom name="lower_arm_visual" class="visual" type="capsule" size="0.025" fromto="-0.82 0 0 0.82 0 0"/>
+        <!-- top_arm: Pombo et al. 2009 Table 1 row 3 (mass, inertias; pose from the Table 1 fit, cx_geometry.assemble_planar); joint RJ2 at its Table 2 points -->
         <body name="top_arm" pos="0.0557097272327 0 0.660272957915" quat="0.937209432929 0 0.348767083923 0">
           <inertial pos="0 0 0" mass="15.6" diaginertia="0.15 7.76 7.86"/>
           <joint name="knee" class="planar" pos="1.01 0 0"/>
@@ -39,6 +42,7 @@
           <site name="SJ2_top_arm" pos="1.19 0 -0.13"/>
           <site name="load_top_arm" pos="0 0 0"/>
           <geom name="top_arm_visual" class="visual" type="capsule" size="0.025" fromto="-1.01 0 0 1.19 0 -0.13"/>
+          <!-- stabilisation_arm: Pombo et al. 2009 Table 1 row 6 (mass, inertias; pose from the Table 1 fit, cx_geometry.assemble_planar); joint RJ3 at its Table 2 points; Table 3 spring ends: head_spring_left, head_spring_right, head_spring_longitudinal -->
           <body name="stabilisation_arm" pos="-1.01 0 0" quat="0.987653549011 0 -0.156653972586 0">
             <inertial pos="0 0 0" mass="1.51" diaginertia="0.07 0.05 0.07"/>
             <joint name="head_pivot" class="planar" pos="0 0 0"/>
@@ -50,6 +54,7 @@
             <site name="head_spring_longitudinal_i" pos="0.1 0 0.09"/>
             <site name="load_pan_head" pos="0 0 0"/>
             <geom name="stabilisation_arm_visual" class="visual" type="box" size="0.05 0.4 0.03"/>
+            <!-- strip: Pombo et al. 2009 Table 1 row 7 (mass, inertias; pose from the Table 1 fit, cx_geometry.assemble_planar); contact ends P, Q of Table 6; Table 3 spring ends: head_spring_left, head_spring_right, head_spring_longitudinal -->
             <body name="strip" pos="1.99493199737e-17 0 0.09" quat="1 0 -0 0">
               <inertial pos="0 0 0" mass="9.5" diaginertia="1.59 0.21 1.78"/>
               <joint name="strip_longitudinal" type="slide" axis="1 0 0"/>
@@ -65,6 +70,7 @@
             </body>
           </body>
         </body>
+        <!-- top_link: Pombo et al. 2009 Table 1 row 5 (mass, inertias; pose from the Table 1 fit, cx_geometry.assemble_planar); joint SJ3 at its Table 2 points -->
         <body name="top_link" pos="0.000750257707819 0 0.626713522383" quat="0.943199274356 0 0.332227525732 0">
           <inertial pos="0 0 0" mass="1.15" diaginertia="0.05 0.48 0.48"/>
           <joint name="top_link_pivot" class="planar" pos="1 0 0"/>
@@ -74,6 +80,7 @@
           <geom name="top_link_visual" class="visual" type="capsule" size="0.025" fromto="-0.96 0 0 1 0 0"/>
         </body>
       </body>
+      <!-- lower_link: Pombo et al. 2009 Table 1 row 4 (mass, inertias; pose from the Table 1 fit, cx_geometry.assemble_planar); joint SJ1 at its Table 2 points -->
       <body name="lower_link" pos="0.883274597593 0 0.296021580287" quat="0.975524607135 0 -0.219890292816 0">
         <inertial pos="0 0 0" mass="3.1" diaginertia="0.05 0.46 0.46"/>
         <joint name="lower_link_pivot" class="planar" pos="-0.69 0 0"/>

@@ -10,6 +10,7 @@ import tomllib
 from pathlib import Path
 
 import mujoco
+import numpy as np
 
 from pancat.constants import GRAVITY_MS2
 from pancat.log import configure_logging, get_logger, level_for
@@ -82,3 +83,33 @@ def test_one_cx_linkage_for_the_model_builder_and_the_wind_package():
         assert {n: (p.x, p.z, p.theta) for n, p in a.items()} == {
             n: (p.x, p.z, p.theta) for n, p in b.items()}
     assert cx_kinematics.HOME_ALPHA == shared.table1_alpha()
+
+
+def test_public_scipy_only_and_the_csr_kernel_matches_scipy_bit_for_bit():
+    import scipy.sparse as sp
+
+    from pancat.catenary.loads import csr_matvec_add
+
+    for path in [*(ROOT / "pancat").rglob("*.py"), *(ROOT / "wind").rglob("*.py")]:
+        text = path.read_text()
+        assert "scipy.sparse._" not in text and "from scipy._" not in text, path
+    rng = np.random.default_rng(3)
+    m = sp.random(40, 43, density=0.3, random_state=4, format="csr")
+    x, y0 = rng.normal(size=43), rng.normal(size=40)
+    y = y0.copy()
+    csr_matvec_add(m.indptr, m.indices, m.data, x, y)
+    expected = y0.copy()  # the same order of operations as SciPy's CSR kernel
+    for i in range(40):
+        acc = expected[i]
+        for k in range(m.indptr[i], m.indptr[i + 1]):
+            acc += m.data[k] * x[m.indices[k]]
+        expected[i] = acc
+    np.testing.assert_array_equal(y, expected)
+    np.testing.assert_allclose(y, y0 + m @ x, rtol=1e-13, atol=1e-13)
+
+
+def test_studies_and_validation_do_not_import_the_cli():
+    for path in [*(ROOT / "pancat" / "studies").rglob("*.py"),
+                 *(ROOT / "pancat" / "validation").rglob("*.py")]:
+        text = path.read_text()
+        assert "pancat.cli" not in text, path  # helpers live in pancat.runs

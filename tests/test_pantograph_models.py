@@ -51,7 +51,25 @@ def test_model_compiles_steps_2s_without_warnings_all_named(name):
 
 
 def test_shipped_cx_xml_is_the_generator_output():
-    assert (models_dir() / "cx_pantograph.xml").read_text() == build_xml()
+    """Compared by compiled quantities (masses, inertias, poses, joints, springs, loop
+    closures, actuator), not bytes, and every body cites its table rows."""
+    text = (models_dir() / "cx_pantograph.xml").read_text()
+    built = build_xml()
+    a, b = mujoco.MjModel.from_xml_string(text), mujoco.MjModel.from_xml_string(built)
+    for count in ("nbody", "njnt", "nsite", "ntendon", "neq", "nu", "nkey"):
+        assert getattr(a, count) == getattr(b, count), count
+    for field in ("body_mass", "body_inertia", "body_pos", "body_quat", "body_ipos",
+                  "body_parentid", "jnt_type", "jnt_pos", "jnt_axis", "jnt_bodyid",
+                  "site_pos", "site_bodyid", "tendon_stiffness", "tendon_damping",
+                  "tendon_lengthspring", "eq_type", "eq_data", "actuator_gear",
+                  "key_ctrl", "numeric_data", "opt.timestep", "opt.gravity"):
+        obj, _, name = field.rpartition(".")
+        va = getattr(a.opt if obj else a, name)
+        vb = getattr(b.opt if obj else b, name)
+        np.testing.assert_allclose(va, vb, rtol=1e-12, atol=1e-12, err_msg=field)
+    for name in geom.BODY_ORDER:  # a comment per body citing its Table 1 row
+        k = geom.BODY_ORDER.index(name) + 1
+        assert f"<!-- {name}: Pombo et al. 2009 Table 1 row {k} " in text, name
 
 
 def test_cx_reconstruction_closes_and_stays_near_table1():

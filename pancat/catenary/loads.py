@@ -65,7 +65,7 @@ class WireStencil:
         h = self.h[e]
         return e, (x - self.x[e]) / h, h
 
-    def evaluate(self, x: float, u: np.ndarray, v: np.ndarray | None
+    def evaluate(self, x: float, u: np.ndarray | None, v: np.ndarray | None
                  ) -> tuple[float, float, float]:
         """(value [m], slope [-], rate [m/s]) at x: design + displacement u, velocity v.
 

@@ -29,6 +29,7 @@ the model's reference height (`Pantograph.working_height_m` after `load_pantogra
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, cast
 
 import mujoco
 import numpy as np
@@ -76,7 +77,8 @@ def static_penetration(law, force_N: float) -> float:
 def strip_centre(panto) -> tuple[float, float, float]:
     """Midpoint of the strip's P-Q in the train frame [m] at the current state."""
     p, q = panto.contact_segment()
-    return tuple(0.5 * (float(a) + float(b)) for a, b in zip(p, q, strict=True))
+    x, y, z = (0.5 * (float(a) + float(b)) for a, b in zip(p, q, strict=True))
+    return x, y, z
 
 
 def default_base_height(panto, model, x_m: float, law, static_force_N: float) -> float:
@@ -182,7 +184,7 @@ def settle_in_contact(panto, law, wire_y_m: float, wire_z_m: float, force_N: flo
 def _assemble(cp: CoupledPantograph, height: float, force: float, k: int, x: float,
               source: str | None) -> None:
     try:
-        cp.panto.assemble(height, force)
+        cast(Any, cp.panto).assemble(height, force)  # a Pantograph (typed loosely there)
     except InputError as exc:
         raise InputError(source, f"pantographs.{k}", f"cannot reach the wire at "
                          f"x = {x:.2f} m: {exc.reason}") from None
@@ -222,7 +224,7 @@ def static_start(model, pantographs: list[CoupledPantograph], law, start_x_m: fl
                                                   nominal, slopes, raising, wire_loads)
         for k, (x, cp) in enumerate(zip(xs, pantographs, strict=True)):
             if raising:  # springs as at the nominal height, released below the wire
-                cp.panto.place_at_height(heights[k])
+                cast(Any, cp.panto).place_at_height(heights[k])
             else:
                 _assemble(cp, heights[k], forces[k], k, x, source)
                 y_w = static_wire_y(solver, state, x)

@@ -55,7 +55,7 @@ def wind_params(section, source: str | None = None) -> WindParams:
         return WindParams(**values, source=source or "scenario")
     except WindInputError as exc:
         back = {v: k for k, v in _MAPPING.items()}
-        field = back.get(exc.field, exc.field)
+        field = back.get(exc.field or "") or exc.field
         raise InputError(source, f"wind.{field}", exc.reason) from None
 
 
@@ -144,7 +144,7 @@ class WindCoupling:
         v, t = scenario.run.speed_ms, field.t_s
         seen = [pantograph_wind_velocity(field, x0, v, t, probe=i)
                 for i, x0 in enumerate(pantograph_positions(scenario))]
-        tables = [None] * len(pantographs)
+        tables: list[PantographWind | None] = [None] * len(pantographs)
         if ws.on_pantograph:
             coefficients = load_cx_coefficients()
             aero = PantographAero(coefficients, field.params.air_density_kg_m3)
@@ -171,7 +171,8 @@ class WindCoupling:
 
     def on_catenary(self, t_s: float, cat) -> None:
         """Hook: the catenary's wind loads at t_s [s]."""
-        self.catenary.apply(cat, t_s)
+        if self.catenary is not None:  # installed only with wind on the catenary
+            self.catenary.apply(cat, t_s)
 
     def on_pantographs(self, t_s: float, pantographs) -> None:
         """Hook: every pantograph's wind wrenches at t_s [s] (poses fixed at the 1st call)."""

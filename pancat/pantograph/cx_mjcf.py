@@ -89,7 +89,8 @@ def _body_xml(name: str, poses: dict[str, g.PlanarPose], children: dict[str, lis
     else:
         rx, rz, rth = _relative(poses[name], poses[parent])
         pos, quat = _f(rx, 0, rz), _quat(rth)
-    lines = [f'{pad}<body name="{name}" pos="{pos}" quat="{quat}">', f"{pad}  {_inertial(name)}"]
+    lines = [f"{pad}<!-- {_citation(name)} -->",
+             f'{pad}<body name="{name}" pos="{pos}" quat="{quat}">', f"{pad}  {_inertial(name)}"]
     if name in _TREE:
         jn = _TREE[name][1]
         p = g.TABLE2_POINTS[jn][3]
@@ -107,6 +108,21 @@ def _body_xml(name: str, poses: dict[str, g.PlanarPose], children: dict[str, lis
         lines += _body_xml(child, poses, children, indent + 1)
     lines.append(f"{pad}</body>")
     return lines
+
+
+def _citation(name: str) -> str:
+    """Where a body's numbers come from (its Table 1 row, its joint's Table 2 row)."""
+    k = g.BODY_ORDER.index(name) + 1
+    text = (f"{name}: Pombo et al. 2009 Table 1 row {k} (mass, inertias; pose from the "
+            "Table 1 fit, cx_geometry.assemble_planar)")
+    if name in _TREE:
+        text += f"; joint {_TREE[name][1]} at its Table 2 points"
+    elif name == "strip":
+        text += "; contact ends P, Q of Table 6"
+    springs = [n for n, sp in g.TABLE3_SPRINGS.items() if name in (sp[2], sp[4])]
+    if springs:
+        text += f"; Table 3 spring ends: {', '.join(springs)}"
+    return text
 
 
 def _visual_geom(name: str) -> str:

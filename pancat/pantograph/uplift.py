@@ -32,7 +32,8 @@ from pancat.pantograph.cx_geometry import TABLE4_LOADS
 if TYPE_CHECKING:
     from pancat.pantograph.wrapper import Pantograph
 
-Wrench = tuple[str, Sequence[float], Sequence[float], Sequence[float] | None]
+Wrench = tuple[str, "Sequence[float] | np.ndarray", "Sequence[float] | np.ndarray",
+               "Sequence[float] | np.ndarray | None"]
 """(body name or id, force [N] (3,), torque [N m] (3,), application point [m] (3,) or None)."""
 
 
