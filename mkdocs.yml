@@ -62,6 +62,7 @@ nav:
       - Service limits (sweeps): guide/service-limits.md
       - Sweeps at scale: guide/sweeps.md
       - Outputs and statistics: guide/outputs.md
+      - Provenance, reruns, logging: guide/provenance.md
       - Recordings: guide/recordings.md
       - Notebooks: guide/notebooks.md
       - Ensembles: guide/ensembles.md

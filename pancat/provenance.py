@@ -218,6 +218,16 @@ def default_wind_synthesis_s(scenario: object) -> float | None:
     return float(run_duration_s(sc) + DURATION_MARGIN_S)
 
 
+def _synthesis_samples(scenario: Any, duration_s: float | None) -> int | None:
+    """FFT length of the wind synthesis of `duration_s` [s] (`wind.field.synthesis_length`)."""
+    if duration_s is None:
+        return None
+    from pancat.coupling.wind_coupling import wind_params
+    from wind.field import synthesis_length
+
+    return synthesis_length(wind_params(scenario.wind, scenario.source), duration_s)
+
+
 def run_provenance(scenario: object, wind_synthesis_s: float | None = None,
                    compute_path: str | None = None) -> dict[str, Any]:
     """How a run was made: the block ``summary["provenance"]`` (JSON-ready).
@@ -231,7 +241,8 @@ def run_provenance(scenario: object, wind_synthesis_s: float | None = None,
 
     Returns:
         {"scenario": resolved scenario (`resolved_scenario`) or None, "seeds": {"wind",
-        "imperfections"}, "wind_synthesis_s": [s] or None, "compute_path", "code":
+        "imperfections"}, "wind_synthesis_s": [s] or None, "wind_synthesis_samples": its
+        FFT length [-] or None, "compute_path", "code":
         `code_identity()`, "environment": `environment()`, "command_line": `command_line()`,
         "working_directory", "inputs": {"<role>: <path>": sha256}}.
     """
@@ -239,6 +250,7 @@ def run_provenance(scenario: object, wind_synthesis_s: float | None = None,
 
     sc: Any = scenario
     out: dict[str, Any] = {"scenario": None, "seeds": {}, "wind_synthesis_s": None,
+                           "wind_synthesis_samples": None,
                            "compute_path": compute_path, "code": dict(code_identity()),
                            "environment": dict(environment()),
                            "command_line": command_line(), "working_directory": os.getcwd(),
@@ -251,6 +263,7 @@ def run_provenance(scenario: object, wind_synthesis_s: float | None = None,
                     "imperfections": getattr(imp, "seed", None)}
     out["wind_synthesis_s"] = (default_wind_synthesis_s(sc) if wind_synthesis_s is None
                                else float(wind_synthesis_s))
+    out["wind_synthesis_samples"] = _synthesis_samples(sc, out["wind_synthesis_s"])
     try:
         out["inputs"] = {f"{role}: {p.resolve()}": file_sha256(p)
                          for role, p in scenario_input_files(sc)}

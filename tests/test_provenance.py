@@ -152,6 +152,23 @@ def test_every_shipped_scenario_reloads_equal_from_its_record():
         assert scenario_from_record(record) == sc, path.name
 
 
+def test_a_wind_run_records_its_seed_and_synthesis_length():
+    from pancat.coupling.wind_coupling import wind_params
+    from pancat.provenance import run_provenance
+    from wind.field import synthesis_length
+
+    sc = load_scenario("pombo2009_d")
+    assert sc.wind.any_on
+    prov = run_provenance(sc)
+    own = sc.run.length_m / sc.run.speed_ms + 1.0  # the run's duration + the 1 s margin
+    assert prov["seeds"]["wind"] == sc.wind.seed
+    assert prov["wind_synthesis_s"] == pytest.approx(own, rel=1e-12)
+    assert prov["wind_synthesis_samples"] == synthesis_length(wind_params(sc.wind), own)
+    shared = run_provenance(sc, wind_synthesis_s=3 * own)  # a sweep's longer shared field
+    assert shared["wind_synthesis_s"] == 3 * own
+    assert shared["wind_synthesis_samples"] >= prov["wind_synthesis_samples"]
+
+
 def test_environment_names_the_libraries():
     env = environment()
     assert env["numpy"] == np.__version__ and env["python"].count(".") == 2
