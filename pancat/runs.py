@@ -86,6 +86,11 @@ def run_one(scenario_name: str | Path, out_dir: str | Path, overrides: Sequence[
     Raises:
         InputError: bad scenario, option or destination, before anything is simulated.
     """
+    from pancat.outputs import check_output_dir, check_output_file
+
+    check_output_dir(out_dir, "--out", run_folder=True)  # destinations first, as before
+    if rerun is not None:
+        check_output_file(rerun, "--rerun", ".rrd")
     extra = ["output.timeseries=\"both\""] if csv else []
     scenario = load_scenario(scenario_name, [*overrides, *extra])
     return _run(scenario, out_dir, rerun, quiet, label, warn)
