@@ -29,6 +29,7 @@ the model's reference height (`Pantograph.working_height_m` after `load_pantogra
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, cast
 
 import mujoco
 import numpy as np
@@ -39,6 +40,7 @@ from pancat.catenary.loads import WireStencil
 from pancat.coupling.contact_geometry import strip_contact_point
 from pancat.coupling.cosim import CoupledPantograph
 from pancat.errors import InputError
+from pancat.log import get_logger
 
 RAISING_GAP_M = 0.05
 """Gap below the static wire at which a raising transient starts [m] (chosen: a few
@@ -75,7 +77,8 @@ def static_penetration(law, force_N: float) -> float:
 def strip_centre(panto) -> tuple[float, float, float]:
     """Midpoint of the strip's P-Q in the train frame [m] at the current state."""
     p, q = panto.contact_segment()
-    return tuple(0.5 * (float(a) + float(b)) for a, b in zip(p, q, strict=True))
+    x, y, z = (0.5 * (float(a) + float(b)) for a, b in zip(p, q, strict=True))
+    return x, y, z
 
 
 def default_base_height(panto, model, x_m: float, law, static_force_N: float) -> float:
@@ -88,6 +91,9 @@ def default_base_height(panto, model, x_m: float, law, static_force_N: float) ->
     """
     z_design = float(model.geometry.contact_design_z(np.array([x_m]))[0])
     return z_design + static_penetration(law, static_force_N) - panto.working_height_m
+
+
+_log = get_logger(__name__)
 
 
 @dataclass
@@ -109,17 +115,8 @@ class StaticStart:
     strip_x_m: list[float]
     wire_z_m: list[float]
     penetration_m: list[float]
-    _solver: StaticSolver
     force_N: list[float]
     nominal_height_m: list[float]
-
-    def __post_init__(self) -> None:
-        self._u = np.append(self.state.u["vertical"], 0.0)
-        self._stencil = self._solver.stencils[("vertical", 0)]
-
-    def wire_z(self, x_m: float) -> float:
-        """Static contact-wire height [m] at x [m] (scalar, for recordings)."""
-        return self._stencil.evaluate(x_m, self._u, None)[0]
 
 
 def static_slope(panto) -> float:
@@ -172,6 +169,9 @@ def settle_in_contact(panto, law, wire_y_m: float, wire_z_m: float, force_N: flo
     settled = law.force(c.penetration_m, 0.0)
     kept = abs(settled - force_N) <= SETTLE_TOLERANCE * force_N
     if not kept:
+        _log.warning("static start: the settling in contact was discarded (settled force "
+                     "%.1f N, expected %.1f N, beyond %.0f %%): the run starts from the "
+                     "assembled pose", settled, force_N, 100 * SETTLE_TOLERANCE)
         d.qpos[:] = saved
     d.qvel[:] = 0.0
     panto.ext_wrench[:] = ext
@@ -184,7 +184,7 @@ def settle_in_contact(panto, law, wire_y_m: float, wire_z_m: float, force_N: flo
 def _assemble(cp: CoupledPantograph, height: float, force: float, k: int, x: float,
               source: str | None) -> None:
     try:
-        cp.panto.assemble(height, force)
+        cast(Any, cp.panto).assemble(height, force)  # a Pantograph (typed loosely there)
     except InputError as exc:
         raise InputError(source, f"pantographs.{k}", f"cannot reach the wire at "
                          f"x = {x:.2f} m: {exc.reason}") from None
@@ -224,7 +224,7 @@ def static_start(model, pantographs: list[CoupledPantograph], law, start_x_m: fl
                                                   nominal, slopes, raising, wire_loads)
         for k, (x, cp) in enumerate(zip(xs, pantographs, strict=True)):
             if raising:  # springs as at the nominal height, released below the wire
-                cp.panto.place_at_height(heights[k])
+                cast(Any, cp.panto).place_at_height(heights[k])
             else:
                 _assemble(cp, heights[k], forces[k], k, x, source)
                 y_w = static_wire_y(solver, state, x)
@@ -236,7 +236,7 @@ def static_start(model, pantographs: list[CoupledPantograph], law, start_x_m: fl
         xs = new
     pens = [-RAISING_GAP_M if raising else static_penetration(law, f + s)
             for f, s in zip(forces, extra, strict=True)]
-    return StaticStart(state, xs, zs, pens, solver, forces, nominal)
+    return StaticStart(state, xs, zs, pens, forces, nominal)
 
 
 def static_wire_y(solver: StaticSolver, state: StaticState, x: float) -> float:

@@ -59,7 +59,8 @@ def run_overlap_curve(out_dir: str | Path, rerun: str | Path | None = None,
     Raises:
         InputError: a bad override or scenario, before any case is simulated.
     """
-    from pancat.cli_support import progress_bar, rerun_recorder_for
+    from pancat.recorders.provenance import ProvenanceRecorder
+    from pancat.runs import progress_bar, rerun_recorder_for
     from pancat.simulation import run_scenario
 
     if size not in ("full", "small"):
@@ -76,11 +77,11 @@ def run_overlap_curve(out_dir: str | Path, rerun: str | Path | None = None,
         scenarios[c] = load_scenario(scenario, base + extra + list(overrides))
     result, series = StudyResult(), {}
     for c, sc in scenarios.items():
-        recs = []
+        recs: list = [ProvenanceRecorder(sc)]
         if rerun is not None and c.endswith("_d"):
             path = Path(rerun)
-            recs = [rerun_recorder_for(sc, path.with_name(f"{path.stem}_{c[:-2]}.rrd"),
-                                       plan_view=True)]
+            recs.append(rerun_recorder_for(sc, path.with_name(f"{path.stem}_{c[:-2]}.rrd"),
+                                           plan_view=True))
         label = f"({c}) {CASES[c][0]}"
         with progress_bar(label, sc.run.length_m / sc.run.speed_ms, quiet) as progress:
             run = run_scenario(sc, out_dir=out / f"case_{c}", recorders=recs,

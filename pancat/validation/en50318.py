@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from pancat.config import load_scenario
+from pancat.recorders.provenance import ProvenanceRecorder
 from pancat.simulation import run_scenario
 
 BANDS: dict[int, dict[str, tuple[float, float]]] = {
@@ -143,9 +144,9 @@ def validation_scenarios(speeds: Sequence[int] = (250, 300), overrides: Sequence
             raise ValueError(f"EN 50318:2002 gives bands at 250 and 300 km/h, not {v}")
         scenario = load_scenario(f"en50318_{v}", list(overrides))
         health = check_scenario(scenario)
-        for item in health.items:
-            if item.grade != "validated":
-                raise InputError("--set", item.field, f"{item.note}: outside the validated "
+        for hi in health.items:
+            if hi.grade != "validated":
+                raise InputError("--set", hi.field, f"{hi.note}: outside the validated "
                                  "range; a validation runs at the validated settings or "
                                  "finer")
         out[v] = scenario
@@ -172,7 +173,8 @@ def validate_en50318(speeds: Sequence[int] = (250, 300), out_dir: str | Path | N
     report = ValidationReport()
     for v, scenario in validation_scenarios(speeds, overrides).items():
         run_dir = None if out_dir is None else Path(out_dir) / f"en50318_{v}"
-        result = run_scenario(scenario, out_dir=run_dir, progress=progress)
+        result = run_scenario(scenario, out_dir=run_dir, progress=progress,
+                              recorders=[ProvenanceRecorder(scenario)])
         if status_kind(result.summary) == "interrupted":
             raise KeyboardInterrupt
         report.summaries[v] = result.summary
