@@ -217,7 +217,7 @@ def _blueprint(plan_half_length_m: float | None = None):
     [m], the scene seen from above (x to the right, y up the screen) beside the 3D one."""
     import rerun.blueprint as rrb
 
-    scene = rrb.Spatial3DView(origin="world", name="scene (train frame)")
+    scene: Any = rrb.Spatial3DView(origin="world", name="scene (train frame)")
     if plan_half_length_m is not None:
         eye = rrb.EyeControls3D(position=[0.0, 0.0, 1.5 * plan_half_length_m],
                                 look_target=[0.0, 0.0, 0.0], eye_up=[0.0, 1.0, 0.0])

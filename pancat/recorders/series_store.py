@@ -52,7 +52,8 @@ class SeriesStore:
             j = k * self.n_p + p
             ch = {c: self.rec[i, :n, j].copy() for i, c in enumerate(CHANNELS_CURRENT)}
             pans.append(PantographSeries(name, force_filtered_N=np.full(n, np.nan),
-                                         wind_m_per_s=self.wind[:n, j].copy(), **ch))
+                                         wind_m_per_s=self.wind[:n, j].copy(),
+                                         **ch))  # type: ignore[arg-type]
         return RunTimeSeries(self.t_s[:n].copy(), pans)
 
     def support_uplift(self, k: int) -> np.ndarray:

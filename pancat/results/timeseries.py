@@ -67,12 +67,12 @@ class PantographSeries:
     @classmethod
     def empty(cls, name: str, n: int) -> PantographSeries:
         """Preallocated channels of length n, filled with NaN."""
-        return cls(name, *(np.full(n, np.nan) for _ in CHANNELS))
+        return cls(name, *(np.full(n, np.nan) for _ in CHANNELS))  # type: ignore[arg-type]
 
     def truncated(self, n: int) -> PantographSeries:
         """The first n samples (views, not copies)."""
         return PantographSeries(self.name, *(getattr(self, c)[:n] for c in CHANNELS),
-                                extra={c: v[:n] for c, v in self.extra.items()})
+                                extra={c: v[:n] for c, v in self.extra.items()})  # type: ignore[misc]
 
 
 @dataclass
@@ -121,8 +121,9 @@ class RunTimeSeries:
                 raise ValueError(f"pantograph {name!r}: missing columns {missing}")
             extra = {k.split("/", 1)[1]: np.asarray(v, float) for k, v in cols.items()
                      if k.startswith(f"{name}/") and k.split("/", 1)[1] not in CHANNELS}
-            pans.append(PantographSeries(name, *(np.asarray(cols[f"{name}/{c}"], float)
-                                                 for c in CHANNELS), extra=extra))
+            pans.append(PantographSeries(  # type: ignore[misc]
+                name, *(np.asarray(cols[f"{name}/{c}"], float) for c in CHANNELS),  # type: ignore[arg-type]
+                extra=extra))
         return cls(np.asarray(cols[TIME_COLUMN], float), pans)
 
 
