@@ -53,6 +53,7 @@ class KernelPlane:
                                          hht_alpha)
         self.n = n = st.n
         self.lf, self.lb = kn.scaled_factor_rows(st.factor.factor)
+        self.dinv = np.ascontiguousarray(self.lf[:, 0])
         self.mb = kn.band_rows(st.m_band)
         self.md = np.ascontiguousarray(st.m_band)
         c = np.zeros(kn.N_COEF)
@@ -97,10 +98,10 @@ class KernelPlane:
 
     def step(self, m: int) -> int:
         """One step of columns 0..m-1; returns how many need the slack LCP."""
-        return kn.fe_step(self.lf, self.lb, self.mb, self.md, self.coef, self.u, self.v, self.a,
-                          self.f, self.fp, self.y, self.w, self.acc, self.pl_dof, self.pl_val,
-                          self.pl_cnt, self.pl_save, m, self.mdof, self.cdof, self.k_d,
-                          self.f0, self.slack, self.q, self.flags)
+        return kn.fe_step(self.lf, self.lb, self.dinv, self.mb, self.md, self.coef, self.u,
+                          self.v, self.a, self.f, self.fp, self.y, self.w, self.acc,
+                          self.pl_dof, self.pl_val, self.pl_cnt, self.pl_save, m, self.mdof,
+                          self.cdof, self.k_d, self.f0, self.slack, self.q, self.flags)
 
     def column_arrays(self) -> list[np.ndarray]:
         """Arrays with one column per member (last axis), permuted by `_arrange`."""
@@ -174,6 +175,8 @@ class EnsembleIntegrator:
             self.kplanes[name] = kp
         self.slot = np.arange(N)
         self.running = N
+        self._kp_list = list(self.kplanes.values())
+        self._active_key, self._all_active = None, True
         self.flush_interval = flush_interval  # the kernels flush in every step
         self._init_slack(statics)
         self._init_loads()
@@ -224,6 +227,7 @@ class EnsembleIntegrator:
             indptr, indices, data = _stack_load_rows(p.load_matrix[0], p.load_matrix[1], n_s)
             q = np.zeros((2 * n_s, self.n_members))
             self._dist[name] = [indptr, indices, data, q, False]  # last: dirty
+        self._dirty: set[str] = set()  # planes whose distributed loads changed
         x = self.wire_x
         self.stencils = {}
         self._elem_dofs = {}
@@ -358,6 +362,7 @@ class EnsembleIntegrator:
         else:
             rows[:, self.slot] = np.asarray(q, dtype=float).T
         d[4] = True
+        self._dirty.add(plane)
 
     def set_member_distributed_loads(self, k: int, wire: str, qz, qy) -> None:
         """Distributed loads of member k only, (n_s,) each or None (see
@@ -378,6 +383,7 @@ class EnsembleIntegrator:
             else:
                 rows[:] = q
             d[4] = True
+            self._dirty.add(plane)
 
     # ---------------------------------------------------------------- step
     def step(self, active: np.ndarray | None = None) -> None:
@@ -388,29 +394,48 @@ class EnsembleIntegrator:
                     mem.step()
             self._advance_time(active)
             return
-        self._arrange(active)
+        if active is not None:
+            if not isinstance(active, np.ndarray) or active.dtype != bool:
+                active = np.asarray(active, dtype=bool)
+            key = active.tobytes()  # the arrangement is redone only when the set changes
+            if key != self._active_key:
+                self._arrange(active)
+                self._active_key = key
+                self._all_active = bool(active.all())
+            all_active = self._all_active
+        else:
+            if self.running != self.n_members:
+                self._arrange(None)
+            self._active_key, all_active = None, True
         m = self.running
-        self.update_distributed_loads()
-        for kp in self.kplanes.values():
-            need = kp.step(m)
-            if need:
+        if self._dirty:
+            self.update_distributed_loads()
+        for kp in self._kp_list:
+            if kp.step(m):
                 self._slack_lcp(kp, m)
-        self._advance_time(active)
+        self.time_s += self.dt
+        if all_active:
+            self.member_time_s += self.dt
+        else:
+            np.add(self.member_time_s, self.dt, out=self.member_time_s, where=active)
 
     def update_distributed_loads(self) -> None:
         """Nodal loads of the distributed loads set since the last step (all members)."""
-        for name, kp in self.kplanes.items():
-            d = self._dist[name]
-            if d[4]:
-                kn.distributed_nodal(d[0], d[1], d[2], d[3], kp.f, self.n_members)
-                d[4] = False
+        for name in tuple(self._dirty):
+            self._nodal(name)
+
+    def _nodal(self, name: str) -> None:
+        d = self._dist[name]
+        kn.distributed_nodal(d[0], d[1], d[2], d[3], self.kplanes[name].f, self.n_members)
+        d[4] = False
+        self._dirty.discard(name)
 
     def _advance_time(self, active) -> None:
         self.time_s += self.dt
         if active is None:
             self.member_time_s += self.dt
         else:
-            self.member_time_s[active] += self.dt
+            np.add(self.member_time_s, self.dt, out=self.member_time_s, where=active)
 
     def _arrange(self, active) -> None:
         """Put the active members in the first columns (frozen ones after them)."""

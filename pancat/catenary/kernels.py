@@ -73,11 +73,12 @@ def _restore_point_loads(f, pl_dof, pl_cnt, pl_save, m):
 
 
 @njit
-def _forward_one(lf, md, c, hht, u, v, a, f, fp, y, w):
+def _forward_one(lf, md, dinv, c, hht, u, v, a, f, fp, y, w):
     """Forward sweep of one member, 1-D contiguous arrays (same arithmetic as the rows).
 
-    The row-local part (history, mass product by diagonals, load, scaling) vectorises over
-    the DOFs; only the substitution pass carries the recurrence. Per entry the mass
+    The row-local part (history, mass product by diagonals, load, scaling by ``dinv`` =
+    1 / L_ii) runs as passes over the DOFs that vectorise; only the substitution pass
+    carries the recurrence. Per entry the mass
     product adds m0 w_i, the lower diagonals d = 1..kd, then the upper ones, as the rows.
     """
     n, kd1 = lf.shape
@@ -106,10 +107,10 @@ def _forward_one(lf, md, c, hht, u, v, a, f, fp, y, w):
             r = opal * fn
             r = r - al * fp[i]
             fp[i] = fn
-            y[i] = (r + y[i]) * lf[i, 0]
+            y[i] = (r + y[i]) * dinv[i]
     else:
         for i in range(n):
-            y[i] = (f[i] + y[i]) * lf[i, 0]
+            y[i] = (f[i] + y[i]) * dinv[i]
     if kd == 5:
         _forward_recurrence5(lf, y)
         return
@@ -135,33 +136,25 @@ def _mass_row(md, w, i, n, kd):
 
 @njit
 def _mass_product5(md, w, y):
-    """y = M w for kd = 5: boundary rows as `_mass_row`, interior rows as `_mass_pairs5`,
-    four at a time (independent chains: one row per iteration measured 8x slower)."""
+    """y = M w for kd = 5: boundary rows as `_mass_row`; interior rows j = k + 5 with the
+    pairs of diagonal d summed as a tree (short dependent chains; `_forward_row5` sums in
+    the same order).
+
+    The interior indexes the two base arrays with k + offset, k >= 0 from the loop: LLVM
+    proves the indices non-negative (no wrap-around branch), needs two aliasing checks
+    only, and the loop vectorises (measured 3x faster than one call per row)."""
     n = md.shape[1]
     for i in range(5):
         y[i] = _mass_row(md, w, i, n, 5)
-    m0, m1, m2, m3, m4, m5 = md[0], md[1], md[2], md[3], md[4], md[5]
-    i = 5
-    while i + 4 <= n - 5:
-        for r in range(4):
-            y[i + r] = _mass_pairs5(m0, m1, m2, m3, m4, m5, w, i + r)
-        i += 4
-    for j in range(i, n - 5):
-        y[j] = _mass_pairs5(m0, m1, m2, m3, m4, m5, w, j)
+    for k in range(n - 10):
+        p1 = md[1, k + 4] * w[k + 4] + md[1, k + 5] * w[k + 6]
+        p2 = md[2, k + 3] * w[k + 3] + md[2, k + 5] * w[k + 7]
+        p3 = md[3, k + 2] * w[k + 2] + md[3, k + 5] * w[k + 8]
+        p4 = md[4, k + 1] * w[k + 1] + md[4, k + 5] * w[k + 9]
+        p5 = md[5, k] * w[k] + md[5, k + 5] * w[k + 10]
+        y[k + 5] = ((md[0, k + 5] * w[k + 5] + p1) + (p2 + p3)) + (p4 + p5)
     for j in range(max(n - 5, 5), n):
         y[j] = _mass_row(md, w, j, n, 5)
-
-
-@njit(inline="always")  # no call (and no array refcounting) per row
-def _mass_pairs5(m0, m1, m2, m3, m4, m5, w, j):
-    """(M w)_j of an interior row, kd = 5: the pairs of diagonal d summed as a tree (short
-    dependent chains); `_forward_row5` sums in the same order."""
-    p1 = m1[j - 1] * w[j - 1] + m1[j] * w[j + 1]
-    p2 = m2[j - 2] * w[j - 2] + m2[j] * w[j + 2]
-    p3 = m3[j - 3] * w[j - 3] + m3[j] * w[j + 3]
-    p4 = m4[j - 4] * w[j - 4] + m4[j] * w[j + 4]
-    p5 = m5[j - 5] * w[j - 5] + m5[j] * w[j + 5]
-    return ((m0[j] * w[j] + p1) + (p2 + p3)) + (p4 + p5)
 
 
 @njit
@@ -219,7 +212,7 @@ def _backward_recurrence5(lb, y):
 
 
 @njit
-def _backward_one(lb, c, u, v, a, y):
+def _backward_one(lb, dinv, c, u, v, a, y):
     """Backward sweep and state update of one member, 1-D contiguous arrays."""
     n, kd1 = lb.shape
     kd = kd1 - 1
@@ -228,7 +221,7 @@ def _backward_one(lb, c, u, v, a, y):
     cu0, cu1, cun = c[C_U], c[C_U + 1], c[C_U + 2]
     cvo, cvn = c[C_V], c[C_V + 1]
     for i in range(n):
-        y[i] = y[i] * lb[i, 0]
+        y[i] = y[i] * dinv[i]
     if kd == 5:
         _backward_recurrence5(lb, y)
     else:
@@ -314,7 +307,7 @@ def _forward_many(lf, mb, c, hht, u, v, a, f, fp, y, w, acc, m):
 
 @njit(inline="always")  # no call (and no array refcounting) per row
 def _forward_row5(i, lf, mb, hht, al, opal, f, fp, y, w, m):
-    """Interior row i of the forward sweep, kd = 5, all members (order of `_mass_pairs5`)."""
+    """Interior row i of the forward sweep, kd = 5, all members (order of `_mass_product5`)."""
     m0, m1, m2, m3, m4, m5 = mb[i, 0], mb[i, 1], mb[i, 2], mb[i, 3], mb[i, 4], mb[i, 5]
     n1, n2, n3, n4, n5 = mb[i - 1, 1], mb[i - 2, 2], mb[i - 3, 3], mb[i - 4, 4], mb[i - 5, 5]
     l0, l1, l2, l3, l4, l5 = lf[i, 0], lf[i, 1], lf[i, 2], lf[i, 3], lf[i, 4], lf[i, 5]
@@ -456,12 +449,13 @@ def _taut_test(c, u, v, mdof, cdof, k_d, f0, slack, q, flags, m):
 
 
 @njit
-def fe_step(lf, lb, mb, md, c, u, v, a, f, fp, y, w, acc, pl_dof, pl_val, pl_cnt, pl_save,
+def fe_step(lf, lb, dinv, mb, md, c, u, v, a, f, fp, y, w, acc, pl_dof, pl_val, pl_cnt, pl_save,
             m, mdof, cdof, k_d, f0, slack, q, flags):
     """One time step of one plane for columns 0..m-1, taut model, then the dropper test.
 
     Args:
-        lf, lb: forward and backward substitution rows of the scaled factor, (n, kd+1).
+        lf, lb: forward and backward substitution rows of the scaled factor, (n, kd+1);
+            dinv: their common column 0 (1 / L_ii), contiguous (n,).
         mb, md: mass matrix, ``mb[i, d] = md[d, i] = M[i + d, i]``, (n, kd+1) and
             (kd+1, n).
         c: coefficients (N_COEF,); u, v, a: state (n+1, N); f: distributed nodal loads
@@ -484,9 +478,9 @@ def fe_step(lf, lb, mb, md, c, u, v, a, f, fp, y, w, acc, pl_dof, pl_val, pl_cnt
     if m == 1 and u.shape[1] == 1:  # one member: contiguous 1-D views
         r = u.shape[0]
         u1, v1, a1, y1 = u.reshape(r), v.reshape(r), a.reshape(r), y.reshape(r)
-        _forward_one(lf, md, c, hht, u1, v1, a1, f.reshape(r), fp.reshape(r), y1,
+        _forward_one(lf, md, dinv, c, hht, u1, v1, a1, f.reshape(r), fp.reshape(r), y1,
                      w.reshape(r))
-        _backward_one(lb, c, u1, v1, a1, y1)
+        _backward_one(lb, dinv, c, u1, v1, a1, y1)
     else:
         _forward_many(lf, mb, c, hht, u, v, a, f, fp, y, w, acc, m)
         _backward_many(lb, c, u, v, a, y, m)
@@ -610,15 +604,16 @@ def _solve_principal(q, g, sk, idx, ns, wss, mu):
 
 @njit
 def distributed_nodal(indptr, indices, data, q, f, m):
-    """f[i, k] = sum_j L[i, j] q[j, k] (CSR L (n, 2 n_s), q (2 n_s, N)), columns < m."""
-    for i in range(indptr.size - 1):
-        for k in range(m):
-            f[i, k] = 0.0
-        for jj in range(indptr[i], indptr[i + 1]):
-            lij = data[jj]
-            col = indices[jj]
-            for k in range(m):
-                f[i, k] = f[i, k] + lij * q[col, k]
+    """f[i, k] = sum_j L[i, j] q[j, k] (CSR L (n, 2 n_s), q (2 n_s, N)), columns < m.
+
+    Each sum runs in a register, entries in CSR order from 0.0 (accumulating in f[i, k]
+    chained every add through a store and a load: measured 8x slower for one member)."""
+    for k in range(m):
+        for i in range(indptr.size - 1):
+            t = 0.0
+            for jj in range(indptr[i], indptr[i + 1]):
+                t = t + data[jj] * q[indices[jj], k]
+            f[i, k] = t
 
 
 @njit(inline="always")  # no call (and no array refcounting) per row
