@@ -39,17 +39,31 @@ DRIVER = textwrap.dedent('''
     import numpy as np
     from pancat.config import load_scenario
     from pancat.coupling.setup import record_interval
-    from pancat.simulation import prepare_run
+    import pancat.simulation as sim
 
     name, overrides, instrument, limit = sys.argv[1], json.loads(sys.argv[2]), \\
         sys.argv[3] == "1", int(sys.argv[4])
     scenario = load_scenario(name, overrides)
+    # what `run_scenario` builds: the current code's `prepare_ensemble` (ensemble wind),
+    # the base code's `prepare_run`
+    new = hasattr(sim, "prepare_ensemble")
     c0, w0 = time.process_time(), time.perf_counter()
-    prep = prepare_run(scenario)
+    prep = sim.prepare_ensemble([scenario]) if new else sim.prepare_run(scenario)
     setup_cpu, setup_wall = time.process_time() - c0, time.perf_counter() - w0
-    loop = prep.loop
-    new = hasattr(loop, "ensemble")
-    n = prep.n_steps if limit <= 0 else min(limit, prep.n_steps)
+    if new:
+        class _Loop:  # the ensemble loop of one, stepped as the base code's loop
+            def __init__(self, ens, n_steps):
+                self.ensemble, self.n_steps = ens, n_steps
+            def step(self):
+                self.ensemble.step()
+            def run(self, n):
+                self.ensemble.members[0].n_steps = self.ensemble.step_index + n
+                return self.ensemble.run()[0]
+        loop = _Loop(prep.loop, prep.parts[0].n_steps)
+        n_steps = prep.parts[0].n_steps
+    else:
+        loop, n_steps = prep.loop, prep.n_steps
+    n = n_steps if limit <= 0 else min(limit, n_steps)
     recs = []
     if new:
         loop.ensemble.record_interval = record_interval(scenario.run.dt_s)
@@ -86,6 +100,9 @@ DRIVER = textwrap.dedent('''
             for attr in ("_strip_world", "_contact_apply"):
                 wrap(ens, attr, "contact")
             wrap(ens, "_record", "recording")
+            if ens.wind is not None:
+                wrap(ens.wind, "on_pantographs", "wind")
+                wrap(ens.wind, "on_catenary", "wind")
         else:
             cat = loop.catenary
             wrap(cat, "step", "fe")
@@ -93,6 +110,10 @@ DRIVER = textwrap.dedent('''
             wrap(loop, "_contact", "contact")
             wrap(loop, "_contact_moving", "contact")
             wrap(loop, "_record", "recording")
+            hooks = getattr(loop, "hooks", None)
+            for attr in ("on_pantographs", "on_catenary"):
+                if hooks is not None and getattr(hooks, attr, None) is not None:
+                    wrap(hooks, attr, "wind")
     c0, w0 = time.process_time(), time.perf_counter()
     if new:
         out = loop.run(n)

@@ -7,11 +7,15 @@ Measures, in one process:
    none, as the ratio of loop times over the same steps (best of a few repeats);
 2. the wall time of an N-seed Monte Carlo of the packaged ``en50318_300`` scenario with a
    3 mm dropper-length scatter and the study's profile PSD, through
-   `pancat.montecarlo.runner.run_members` (`run_ensemble` when the branch has it, else
-   member by member).
+   `pancat.montecarlo.runner.run_members` on `--workers` processes (the seeds split into
+   one ensemble per worker: members with scatter share the ideal line's matrices), from
+   a cold start of the processes (imports and the kernels' cache loads included).
+
+Target (issue 13): 60 seeds in <= 1 minute on 2 cores; a scatter adds no per-step cost,
+a profile offset <= 5 % of the step.
 
     OMP_NUM_THREADS=1 PYTHONPATH=. python benchmarks/bench_montecarlo.py [--seeds 60]
-        [--skip-mc]
+        [--workers 2] [--skip-mc]
 """
 
 from __future__ import annotations
@@ -31,8 +35,9 @@ REPEAT = 5
 def loop_once(overrides: list[str], offset: bool) -> float:
     """Wall time of N_STEPS loop steps [s] (building excluded)."""
     prep = prepare_run(load_scenario("en50318_300", [*SHORT, *overrides]))
-    if not offset:
-        prep.loop.surface_offset = None
+    if not offset:  # the same line, the contact read without its surface offset
+        prep.loop.ensemble.has_offset = False
+        prep.loop.ensemble._bind_args()
     t = time.perf_counter()
     prep.loop.run(N_STEPS)
     return time.perf_counter() - t
@@ -61,9 +66,37 @@ def offset_call_time(n: int = 200_000) -> float:
     return (time.perf_counter() - t) / n
 
 
+def _members(seeds: list[int]) -> list[float | None]:
+    """sigma [N] of the members with these seeds (one process, one ensemble)."""
+    from pancat.montecarlo.runner import member_value, run_members
+
+    scen = [load_scenario("en50318_300", [*IMPERFECTIONS, f"imperfections.seed={s}"])
+            for s in seeds]
+    return [member_value(m, "std_force_N") for m in run_members(scen)]
+
+
+def monte_carlo(n_seeds: int, workers: int) -> tuple[float, list]:
+    """Wall time [s] and sigma of every member, the seeds split over `workers` processes."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    seeds = list(range(1, n_seeds + 1))
+    chunks = [seeds[i::workers] for i in range(workers)]
+    t = time.perf_counter()
+    with ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn")) as pool:
+        parts = list(pool.map(_members, chunks))
+    wall = time.perf_counter() - t
+    values: list = [None] * n_seeds
+    for chunk, vals in zip(chunks, parts, strict=True):
+        for s, v in zip(chunk, vals, strict=True):
+            values[s - 1] = v
+    return wall, values
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--seeds", type=int, default=60)
+    ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--skip-mc", action="store_true")
     args = ap.parse_args()
     prof = [*IMPERFECTIONS, "imperfections.seed=1"]
@@ -82,22 +115,12 @@ def main() -> None:
     if args.skip_mc:
         return
     from pancat.montecarlo import distribution
-    from pancat.montecarlo.runner import member_value, run_members
 
-    try:
-        from pancat.simulation import run_ensemble  # noqa: F401
-        how = "run_ensemble"
-    except ImportError:
-        how = "member by member (run_scenario)"
-    scen = [load_scenario("en50318_300", [*IMPERFECTIONS, f"imperfections.seed={s}"])
-            for s in range(1, args.seeds + 1)]
-    t = time.perf_counter()
-    members = run_members(scen)
-    wall = time.perf_counter() - t
-    d = distribution("std_force_N", [member_value(m, "std_force_N") for m in members])
+    wall, values = monte_carlo(args.seeds, args.workers)
+    d = distribution("std_force_N", values)
     p95 = d.percentiles[95.0]
-    print(f"Monte Carlo, {args.seeds} seeds, {how}: {wall:.1f} s wall "
-          f"({wall / args.seeds:.2f} s per member); sigma mean {d.mean:.2f} N, "
+    print(f"Monte Carlo, {args.seeds} seeds on {args.workers} processes (one ensemble each): "
+          f"{wall:.1f} s wall (target <= 60 s); sigma mean {d.mean:.2f} N, "
           f"p95 {p95.value:.2f} N [{p95.low:.2f}, {p95.high:.2f}], failed {d.n_failed}")
 
 

@@ -136,17 +136,46 @@ def ensemble_key(scenario) -> tuple:
     planes), dt, the number of pantographs (the scheme is the same for every run) and
     the track, when there is one (the line's geometry depends on it).
 
-    Scenarios with equal keys can run together in `run_ensemble`.
+    Built lines that keep the ideal line's mass and stiffness matrices (dropper-length,
+    support- and steady-arm-height scatter, profile deviation: `line.keeps_matrices`)
+    share the ideal line's key, whatever their seed: they step as members over the ideal
+    matrices with their own static state and dropper preloads (`_line_states`). A line
+    that changes the matrices (dropper-position scatter, wear, ice, fixed-termination
+    temperature) is its own model: members share it only when they describe the same
+    line. Scenarios with equal keys can run together in `run_ensemble`.
     """
     cat = scenario.catenary
-    # a built (imperfect or iced) line is its own model: members share it only when they
-    # describe the same line (a different seed is a different line); so is a curved track
-    line = (repr(getattr(scenario, "imperfections", None)),
-            repr(getattr(scenario, "climate", None)))
+    line: tuple = ("ideal matrices",)
+    if _has_line(scenario) and not _keeps_matrices(scenario):
+        line = (repr(getattr(scenario, "imperfections", None)),
+                repr(getattr(scenario, "climate", None)))
     key = (str(cat.name), cat.spans, cat.element_size_m, scenario_planes(scenario),
            float(scenario.run.dt_s), len(scenario.pantographs), line)
     track = getattr(scenario, "track", None)
     return key if track is None else (*key, repr(track))
+
+
+def _has_line(scenario) -> bool:
+    """The scenario describes a built line (imperfections or climate, here or in its
+    catenary file)."""
+    if getattr(scenario, "imperfections", None) is not None \
+            or getattr(scenario, "climate", None) is not None:
+        return True
+    from pancat.catenary.spec import load_catenary
+
+    try:
+        return load_catenary(scenario.catenary.name).imperfections is not None
+    except InputError:
+        return False
+
+
+def _keeps_matrices(scenario) -> bool:
+    from pancat.catenary.line import scenario_keeps_matrices
+
+    try:
+        return scenario_keeps_matrices(scenario)
+    except InputError:
+        return False
 
 
 @dataclass
@@ -268,23 +297,163 @@ def _has_ensemble_wind() -> bool:
     return importlib.util.find_spec("pancat.coupling.wind_ensemble") is not None
 
 
-def ensemble_catenary(model, dt_s: float, statics: Sequence, path: str = "auto"):
+def ensemble_catenary(model, dt_s: float, statics: Sequence, path: str = "auto",
+                      line_states: Sequence | None = None):
     """The ensemble integrator of N members: the compiled `EnsembleIntegrator` when it is
-    there and the path allows it, else the reference (N `CatenaryIntegrator`s)."""
+    there and the path allows it, else the reference (N `CatenaryIntegrator`s).
+
+    Raises:
+        ValueError: members on built lines (`line_states`) on the reference path (their
+            callers run them one by one, each on its own built model).
+    """
     try:
         from pancat.catenary.ensemble import EnsembleIntegrator
     except ImportError:
         EnsembleIntegrator = None  # noqa: N806
+    shared = line_states is not None and any(ls is not None for ls in line_states)
     if EnsembleIntegrator is None or kernel_path(path) == "reference":
+        if shared:
+            raise ValueError("members on built lines over shared matrices need the compiled "
+                             "kernels (run them one by one on the reference path)")
         return ReferenceEnsembleIntegrator(model, dt_s, statics)
-    return EnsembleIntegrator(model, dt_s, statics, path=path)
+    return EnsembleIntegrator(model, dt_s, statics, path=path,
+                              line_states=line_states if shared else None)
+
+
+def _line_models(scenarios, ideal, planes: str, given: Sequence | None) -> list:
+    """Per member, its built line (given, or built here) or None for the ideal line."""
+    given = [None] * len(scenarios) if given is None else list(given)
+    if len(given) != len(scenarios):
+        raise ValueError("give one line model (or None) per member")
+    out = []
+    for s, m in zip(scenarios, given, strict=True):
+        if m is None and _has_line(s):
+            m = build_catenary(s, planes)
+        out.append(None if m is None or getattr(m, "line", None) is None else m)
+    return out
+
+
+def _line_state(ideal, built):
+    """`line.MemberState` of a built line over the ideal model (ValueError if it does not
+    share the ideal line's matrices, in either plane)."""
+    from pancat.catenary.line import ensemble_member_state
+
+    if ideal.lateral is not None:
+        li, lb = ideal.lateral, built.lateral
+        if lb is None or li.n_dof != lb.n_dof or (li.stiffness != lb.stiffness).nnz \
+                or (li.mass != lb.mass).nnz \
+                or not np.array_equal(ideal.lateral_design_full, built.lateral_design_full):
+            raise ValueError("the built line does not share the ideal line's lateral plane")
+    return ensemble_member_state(ideal, built)
+
+
+def _shifted(static, line_state):
+    """A member's static state (about its built line's design) about the ideal design."""
+    import dataclasses
+
+    u = dict(static.u)
+    u["vertical"] = static.u["vertical"] + line_state.u
+    return dataclasses.replace(static, u=u)
+
+
+def _own_offset(model):
+    """A built line's own contact-surface offset as one member's row (or None)."""
+    own = getattr(model, "surface_offset", None)
+    if own is None:
+        return None
+    return _OneOffset(float(own.x0_m), float(own.dx_m), np.ravel(own.dz_m)
+                      if np.ndim(own.dz_m) == 1 else own.dz_m[0])
+
+
+@dataclass
+class PreparedEnsemble:
+    """Everything built for `run_ensemble`, ready for `loop.run` (see `prepare_ensemble`).
+
+    Attributes:
+        scenarios: the N scenarios; model: the shared `CatenaryModel`; loop: the
+        `EnsembleLoop` (its record started); parts: per member, what it contributed;
+        offsets: per member, its contact-surface offset or None; metas: per member, the
+        recorders' `RunMeta`; setup_time_s: wall time of the building [s].
+    """
+
+    scenarios: list
+    model: object
+    loop: EnsembleLoop
+    parts: list
+    offsets: list
+    metas: list
+    setup_time_s: float
+
+
+def prepare_ensemble(scenarios: Sequence, model=None, wind_fields: Sequence | None = None,
+                     surface_offsets: Sequence | None = None,
+                     line_models: Sequence | None = None) -> PreparedEnsemble:
+    """Check N scenarios that share a catenary and build their `EnsembleLoop` (what
+    `run_ensemble` runs; arguments as there). Raises as `run_ensemble`."""
+    t0 = time.perf_counter()
+    scenarios = list(scenarios)
+    n = len(scenarios)
+    if n == 0:
+        raise ValueError("an ensemble needs at least one scenario")
+    keys = {ensemble_key(s) for s in scenarios}
+    if len(keys) > 1:
+        raise ValueError(f"scenarios of one ensemble must share catenary, planes, dt and "
+                         f"pantograph count; got {sorted(map(str, keys))}")
+    fields = [None] * n if wind_fields is None else list(wind_fields)
+    offsets = _member_offsets(surface_offsets, n)
+    if not len(fields) == len(offsets) == n:
+        raise ValueError("give one wind field and offset per member")
+    first = scenarios[0]
+    planes = scenario_planes(first)
+    shared = ensemble_key(first)[6] == ("ideal matrices",) and any(map(_has_line, scenarios))
+    if shared and model is not None and getattr(model, "line", None) is not None:
+        model = None  # a member's built line: the ensemble steps over the ideal one
+    if model is None:
+        model = build_catenary(first, planes, ideal=shared)
+    _check_model(model, planes)
+    lines = [None] * n
+    if shared:  # members on built lines over the ideal line's matrices
+        lines = _line_models(scenarios, model, planes, line_models)
+        offsets = [_own_offset(m) if o is None and m is not None else o
+                   for o, m in zip(offsets, lines, strict=True)]
+    own = getattr(model, "surface_offset", None)  # a built line's own contact-surface offset
+    if own is not None:
+        offsets = [_own_offset(model) if o is None else o for o in offsets]
+    line_states = [None if m is None else _line_state(model, m) for m in lines]
+    # the ensemble wind knows no curved track: members on one take their own hooks, which
+    # turn the wind with the track heading (`pancat.coupling.track_wind`)
+    wind_module = _has_ensemble_wind() and not any(
+        getattr(s, "track", None) is not None for s in scenarios)
+    parts = [_member_parts(s, model if m is None else m, f, not wind_module)
+             for s, f, m in zip(scenarios, fields, lines, strict=True)]
+    wind = _ensemble_wind(scenarios, model, parts, fields) if wind_module else None
+    if wind_module:
+        for k, p in enumerate(parts):
+            loads = None if wind is None else wind.static_wire_loads[k]
+            uplift = None if wind is None else wind.static_uplift_N[k]
+            _start_member(p, model if lines[k] is None else lines[k], loads, uplift)
+    # each member's static state about the ensemble model's design state
+    statics = [p.start.state if ls is None else _shifted(p.start.state, ls)
+               for p, ls in zip(parts, line_states, strict=True)]
+    dt = first.run.dt_s
+    cat = ensemble_catenary(model, dt, statics, line_states=line_states)
+    members = [Member(p.pans, p.law, p.scenario.run.speed_ms, p.scenario.run.start_m,
+                      p.n_steps, p.hooks, st, surface_offset=o)
+               for p, st, o in zip(parts, statics, offsets, strict=True)]
+    interval = record_interval(dt)
+    loop = EnsembleLoop(cat, members, interval, wind=wind)
+    loop.start_recording()
+    metas = [_meta(p, model, cat.steady_arm_x) for p in parts]
+    return PreparedEnsemble(scenarios, model, loop, parts, offsets, metas,
+                            time.perf_counter() - t0)
 
 
 def run_ensemble(scenarios: Sequence, out_dirs: Sequence | None = None,
                  recorders: Sequence[Sequence] | None = None,
                  progress: Callable[[float, float], None] | None = None, model=None,
                  wind_fields: Sequence | None = None,
-                 surface_offsets: Sequence | None = None) -> list[RunResult]:
+                 surface_offsets: Sequence | None = None,
+                 line_models: Sequence | None = None) -> list[RunResult]:
     """Run several scenarios that share a catenary together (see module docstring).
 
     Args:
@@ -296,6 +465,9 @@ def run_ensemble(scenarios: Sequence, out_dirs: Sequence | None = None,
         wind_fields: per member, a wind field to use instead of generating one, or None.
         surface_offsets: per member, a contact-surface offset
             (`ContactSurfaceOffset` of that member: dz_m of shape (m,) or (1, m)) or None.
+        line_models: per member, its built line (`build_catenary` of its scenario) or None
+            (built here when its scenario has imperfections); members whose lines keep the
+            ideal line's matrices step over the ideal model (`ensemble_key`).
 
     Returns:
         One `RunResult` per member, in order; a diverged, dewired or interrupted member
@@ -309,48 +481,13 @@ def run_ensemble(scenarios: Sequence, out_dirs: Sequence | None = None,
     t0 = time.perf_counter()
     scenarios = list(scenarios)
     n = len(scenarios)
-    if n == 0:
-        raise ValueError("an ensemble needs at least one scenario")
-    keys = {ensemble_key(s) for s in scenarios}
-    if len(keys) > 1:
-        raise ValueError(f"scenarios of one ensemble must share catenary, planes, dt and "
-                         f"pantograph count; got {sorted(map(str, keys))}")
     out_dirs = [None] * n if out_dirs is None else list(out_dirs)
     recorders = [()] * n if recorders is None else [list(r) for r in recorders]
-    fields = [None] * n if wind_fields is None else list(wind_fields)
-    offsets = _member_offsets(surface_offsets, n)
-    if not len(out_dirs) == len(recorders) == len(fields) == len(offsets) == n:
-        raise ValueError("give one out_dir, recorder list, wind field and offset per member")
-    first = scenarios[0]
-    planes = scenario_planes(first)
-    if model is None:
-        model = build_catenary(first, planes)
-    _check_model(model, planes)
-    own = getattr(model, "surface_offset", None)  # a built line's own contact-surface offset
-    if own is not None:
-        offsets = [_OneOffset(float(own.x0_m), float(own.dx_m), own.dz_m[0]) if o is None
-                   else o for o in offsets]
-    # the ensemble wind knows no curved track: members on one take their own hooks, which
-    # turn the wind with the track heading (`pancat.coupling.track_wind`)
-    wind_module = _has_ensemble_wind() and not any(
-        getattr(s, "track", None) is not None for s in scenarios)
-    parts = [_member_parts(s, model, f, not wind_module)
-             for s, f in zip(scenarios, fields, strict=True)]
-    wind = _ensemble_wind(scenarios, model, parts, fields) if wind_module else None
-    if wind_module:
-        for k, p in enumerate(parts):
-            loads = None if wind is None else wind.static_wire_loads[k]
-            uplift = None if wind is None else wind.static_uplift_N[k]
-            _start_member(p, model, loads, uplift)
-    dt = first.run.dt_s
-    cat = ensemble_catenary(model, dt, [p.start.state for p in parts])
-    members = [Member(p.pans, p.law, p.scenario.run.speed_ms, p.scenario.run.start_m,
-                      p.n_steps, p.hooks, p.start.state, surface_offset=o)
-               for p, o in zip(parts, offsets, strict=True)]
-    interval = record_interval(dt)
-    loop = EnsembleLoop(cat, members, interval, wind=wind)
-    store = loop.start_recording()
-    metas = [_meta(p, model, cat.steady_arm_x) for p in parts]
+    if not len(out_dirs) == len(recorders) == n:
+        raise ValueError("give one out_dir and recorder list per member")
+    prep = prepare_ensemble(scenarios, model, wind_fields, surface_offsets, line_models)
+    loop, parts, metas, model = prep.loop, prep.parts, prep.metas, prep.model
+    store, interval = loop.store, loop.record_interval
     # fresh folders, started before any recorder writes into them (e.g. a .rrd)
     builds = [None if d is None else RunFolderBuild(d) for d in out_dirs]
     folders = [None if b is None else b.start() for b in builds]

@@ -68,6 +68,8 @@ class KernelPlane:
         self.u, self.v, self.a = (np.zeros((n + 1, N)) for _ in range(3))
         self.f, self.fp, self.y, self.w = (np.zeros((n + 1, N)) for _ in range(4))
         self.acc = np.zeros(N)
+        self.f_const = np.zeros((0, 0))  # constant nodal load per column, or none
+        self.f0_all = np.zeros((N, 0))   # dropper preloads per column (readouts)
         self._point_buffers(N, 4 * MAX_POINT_LOADS)
         self.no_droppers()
 
@@ -91,7 +93,8 @@ class KernelPlane:
         """No dropper test in this plane (lateral, or slack droppers off)."""
         N = self.u.shape[1]
         self.mdof = self.cdof = np.zeros(0, dtype=np.int64)
-        self.k_d = self.f0 = np.zeros(0)
+        self.k_d = np.zeros(0)
+        self.f0 = np.zeros((N, 0))
         self.slack = np.zeros((N, 0), dtype=bool)
         self.q = np.zeros((N, 0))
         self.flags = np.zeros(N, dtype=np.int64)
@@ -105,11 +108,13 @@ class KernelPlane:
 
     def column_arrays(self) -> list[np.ndarray]:
         """Arrays with one column per member (last axis), permuted by `_arrange`."""
-        return [self.u, self.v, self.a, self.f, self.fp]
+        out = [self.u, self.v, self.a, self.f, self.fp]
+        return out + [self.f_const] if self.f_const.shape[1] else out
 
     def row_arrays(self) -> list[np.ndarray]:
         """Arrays with one row per member (first axis), permuted by `_arrange`."""
-        return [self.pl_dof, self.pl_val, self.pl_cnt, self.slack]
+        out = [self.pl_dof, self.pl_val, self.pl_cnt, self.slack, self.f0_all]
+        return out if self.f0 is self.f0_all else out + [self.f0]
 
 
 class EnsembleIntegrator:
@@ -118,15 +123,20 @@ class EnsembleIntegrator:
     Args:
         model: the built model (shared).
         dt: time step [s].
-        statics: start state of each member (`static_state(...)`) or None (design state).
+        statics: start state of each member (`static_state(...)`) or None (design state),
+            about the model's design state.
         scheme, hht_alpha, slack_droppers, flush_interval: as `CatenaryIntegrator`.
         path: "auto" | "kernel" | "reference" (`pancat.kernels.kernel_path`).
+        line_states: per member, a `pancat.catenary.line.MemberState` (a built line with
+            this model's matrices: its constant nodal load and dropper preload offsets;
+            its static state then includes the member's `u`) or None (the model's own
+            line); kernel path only (ValueError on the reference path).
     """
 
     def __init__(self, model: CatenaryModel, dt: float, statics: Sequence,
                  scheme: str = "newmark", hht_alpha: float = -0.05,
                  slack_droppers: bool | None = None, flush_interval: int = 100,
-                 path: str = "auto"):
+                 path: str = "auto", line_states: Sequence | None = None):
         if not dt > 0.0:
             raise ValueError(f"dt must be > 0, got {dt}")
         statics = list(statics)
@@ -143,6 +153,9 @@ class EnsembleIntegrator:
         use = model.spec.droppers.slack if slack_droppers is None else slack_droppers
         self._use_slack = bool(use and self._n_d)
         self.member_time_s = np.zeros(N)
+        self.line_states = [None] * N if line_states is None else list(line_states)
+        if len(self.line_states) != N:
+            raise ValueError(f"{len(self.line_states)} line states for {N} members")
         self.path = kernel_path(path)
         if self.path == "kernel":
             try:
@@ -153,6 +166,9 @@ class EnsembleIntegrator:
                 kernel_failed("catenary.fe_step", exc)
                 self.path = "reference"
         if self.path == "reference":
+            if any(ls is not None for ls in self.line_states):
+                raise ValueError("members on built lines over shared matrices need the "
+                                 "kernel path (run them one by one on the reference path)")
             self._members = [ReferenceIntegrator(model, dt, scheme, hht_alpha, s, use,
                                                  flush_interval) for s in statics]
         self._views: dict[int, object] = {}
@@ -173,6 +189,7 @@ class EnsembleIntegrator:
                     if kp.coef[kn.C_AL] != 0.0:  # HHT: the load before the start holds it
                         kp.fp[: kp.n, k] = p.stiffness @ s.u[name]
             self.kplanes[name] = kp
+        self._init_line_states()
         self.slot = np.arange(N)
         self.running = N
         self._kp_list = list(self.kplanes.values())
@@ -184,6 +201,19 @@ class EnsembleIntegrator:
         for kp in self.kplanes.values():  # compiles (or loads from the cache) every kernel
             kp.step(0)
         self._readout_check()
+
+    def _init_line_states(self) -> None:
+        """Constant nodal loads and dropper preloads of members on built lines."""
+        kp, model, N = self.kplanes["vertical"], self.model, self.n_members
+        f0 = np.tile(np.asarray(model.design.dropper_force_N, dtype=float), (N, 1))
+        if any(ls is not None for ls in self.line_states):
+            kp.f_const = np.zeros((kp.n + 1, N))
+            for k, ls in enumerate(self.line_states):
+                if ls is not None:
+                    kp.f_const[: kp.n, k] = ls.f
+                    kp.f[: kp.n, k] = ls.f  # the load with no distributed load set
+                    f0[k] += ls.dropper_force_offset_N
+        kp.f0_all = f0
 
     def _init_slack(self, statics) -> None:
         kp, model = self.kplanes["vertical"], self.model
@@ -197,7 +227,7 @@ class EnsembleIntegrator:
         self.slack_droppers = sl
         kp.mdof, kp.cdof = mdof.astype(np.int64), cdof.astype(np.int64)
         kp.k_d = np.ascontiguousarray(model.dropper_stiffness_N_per_m, dtype=float)
-        kp.f0 = np.ascontiguousarray(model.design.dropper_force_N, dtype=float)
+        kp.f0 = kp.f0_all
         kp.slack = np.zeros((self.n_members, mdof.size), dtype=bool)
         kp.q = np.zeros((self.n_members, mdof.size))
         for k, s in enumerate(statics):
@@ -222,11 +252,13 @@ class EnsembleIntegrator:
     def _init_loads(self) -> None:
         n_s = self.wire_x.size
         self._dist = {}
+        self._dist_rows = {}
         for name in self.planes:
             p = self._plane_models[name]
             indptr, indices, data = _stack_load_rows(p.load_matrix[0], p.load_matrix[1], n_s)
             q = np.zeros((2 * n_s, self.n_members))
             self._dist[name] = [indptr, indices, data, q, False]  # last: dirty
+            self._dist_rows[name] = kn.padded_rows(indptr, indices, data)
         self._dirty: set[str] = set()  # planes whose distributed loads changed
         x = self.wire_x
         self.stencils = {}
@@ -280,7 +312,9 @@ class EnsembleIntegrator:
         self.steady_arm_uplift(np.empty((N, self._arm_rows.size)))
         self.dropper_forces(np.empty((N, self._n_d)))
         self.set_contact_loads(x, np.zeros((N, 1)), None)
-        kn.distributed_nodal(*self._dist["vertical"][:4], self.kplanes["vertical"].f, 0)
+        kv = self.kplanes["vertical"]
+        kn.distributed_nodal_rows(*self._dist_rows["vertical"], self._dist["vertical"][3],
+                                  kv.f, 0, kv.f_const)
         kp = self.kplanes["vertical"]
         if self.slack_droppers is not None:
             kp.flags[:] = 0
@@ -364,6 +398,28 @@ class EnsembleIntegrator:
         d[4] = True
         self._dirty.add(plane)
 
+    def wire_load_target(self, wire: str) -> tuple:
+        """Where a compiled load kernel reads the wire's velocity and writes its loads
+        per length (`pancat.kernels.wind_loads.wire_loads_columns`), kernel path only:
+        (v_lat, rows_lat, v_vert, rows_vert, slot, lateral, q_lat, q_vert, base).
+
+        Call `distributed_loads_written` after writing (the nodal loads follow in the
+        next step)."""
+        w = WIRES[wire]
+        base = w * self.wire_x.size
+        kv, rv = self.kplanes["vertical"], self._wire_rows[("vertical", wire)]
+        qv = self._dist["vertical"][3]
+        if "lateral" in self.planes:
+            kl, rl = self.kplanes["lateral"], self._wire_rows[("lateral", wire)]
+            return kl.v, rl, kv.v, rv, self.slot, True, self._dist["lateral"][3], qv, base
+        return kv.v, rv, kv.v, rv, self.slot, False, qv, qv, base
+
+    def distributed_loads_written(self) -> None:
+        """Loads per length were written through `wire_load_target`."""
+        for name in self.planes:
+            self._dist[name][4] = True
+            self._dirty.add(name)
+
     def set_member_distributed_loads(self, k: int, wire: str, qz, qy) -> None:
         """Distributed loads of member k only, (n_s,) each or None (see
         `set_distributed_loads`)."""
@@ -426,7 +482,9 @@ class EnsembleIntegrator:
 
     def _nodal(self, name: str) -> None:
         d = self._dist[name]
-        kn.distributed_nodal(d[0], d[1], d[2], d[3], self.kplanes[name].f, self.n_members)
+        cols, coef = self._dist_rows[name]
+        kp = self.kplanes[name]
+        kn.distributed_nodal_rows(cols, coef, d[3], kp.f, self.n_members, kp.f_const)
         d[4] = False
         self._dirty.discard(name)
 
@@ -536,8 +594,8 @@ class EnsembleIntegrator:
             mdof, cdof = md.astype(np.int64), cd.astype(np.int64)
         slack = kp.slack if self.slack_droppers is not None else np.zeros((1, 0), dtype=bool)
         kn.dropper_forces(kp.u, kp.v, slot, mdof, cdof, model.dropper_stiffness_N_per_m,
-                          model.design.dropper_force_N, model.rayleigh[1], slack,
-                          self.slack_droppers is not None, out)
+                          kp.f0_all, model.rayleigh[1], slack, self.slack_droppers is not None,
+                          out)
 
     def member(self, k: int):
         """Read-only view of member k with `CatenaryIntegrator`'s readout API."""
@@ -551,20 +609,23 @@ class EnsembleIntegrator:
 
 
 def _stack_load_rows(contact, messenger, n_s: int):
-    """One CSR (n, 2 n_s) of both wires' load matrices (columns: contact then messenger)."""
+    """One CSR (n, 2 n_s) of both wires' load matrices (columns: contact then messenger;
+    per row the contact wire's entries first, each wire's in its CSR order)."""
     import scipy.sparse as sp
     c, m = sp.csr_matrix(contact), sp.csr_matrix(messenger)
-    n = c.shape[0]
-    indptr = np.zeros(n + 1, dtype=np.int64)
-    indices, data = [], []
-    for i in range(n):
-        for mat, shift in ((c, 0), (m, n_s)):
-            a, b = mat.indptr[i], mat.indptr[i + 1]
-            indices.append(mat.indices[a:b].astype(np.int64) + shift)
-            data.append(mat.data[a:b])
-        indptr[i + 1] = indptr[i] + (c.indptr[i + 1] - c.indptr[i]) \
-            + (m.indptr[i + 1] - m.indptr[i])
-    return indptr, np.concatenate(indices), np.concatenate(data).astype(float)
+    cnt_c, cnt_m = np.diff(c.indptr), np.diff(m.indptr)
+    indptr = np.concatenate([[0], np.cumsum(cnt_c + cnt_m)]).astype(np.int64)
+    # position of every entry in the stacked rows: contact entries of row i from indptr[i],
+    # messenger entries after them
+    rows_c = np.repeat(np.arange(cnt_c.size), cnt_c)
+    rows_m = np.repeat(np.arange(cnt_m.size), cnt_m)
+    pos_c = indptr[rows_c] + (np.arange(rows_c.size) - c.indptr[rows_c])
+    pos_m = indptr[rows_m] + cnt_c[rows_m] + (np.arange(rows_m.size) - m.indptr[rows_m])
+    indices = np.empty(indptr[-1], dtype=np.int64)
+    data = np.empty(indptr[-1])
+    indices[pos_c], data[pos_c] = c.indices, c.data
+    indices[pos_m], data[pos_m] = m.indices.astype(np.int64) + n_s, m.data
+    return indptr, indices, data
 
 
 def _is_compile_error(exc: BaseException) -> bool:

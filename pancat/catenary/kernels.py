@@ -423,7 +423,8 @@ def _backward_many(lb, c, u, v, a, y, m):
 
 @njit
 def _taut_test(c, u, v, mdof, cdof, k_d, f0, slack, q, flags, m):
-    """Taut-model dropper forces F0 + k (e + beta_R de/dt) into q (N, n_d); flags (N,).
+    """Taut-model dropper forces F0 + k (e + beta_R de/dt) into q (N, n_d); flags (N,);
+    F0 per column, f0 (N, n_d) (a built line's preloads differ by member).
 
     flags[k] = 1 when member k needs the slack-dropper LCP (a dropper is slack or in
     compression); returns how many members do.
@@ -439,7 +440,7 @@ def _taut_test(c, u, v, mdof, cdof, k_d, f0, slack, q, flags, m):
             t = t + u[mj, k]
             t = t - u[cj, k]
             t = t * k_d[j]
-            t = t + f0[j]
+            t = t + f0[k, j]
             q[k, j] = t
             if slack[k, j] or not t >= 0.0:
                 bad = 1
@@ -464,9 +465,9 @@ def fe_step(lf, lb, dinv, mb, md, c, u, v, a, f, fp, y, w, acc, pl_dof, pl_val, 
         pl_dof, pl_val, pl_cnt, pl_save: point loads per column (free DOF, value [N]),
             (N, L), (N, L), (N,), work (N, L).
         m: columns to run.
-        mdof, cdof, k_d, f0: droppers (free DOFs, stiffness, preload), (n_d,) each (n_d = 0
-            for no dropper test); slack: (N, n_d) bool; q: taut forces out (N, n_d);
-            flags: out (N,).
+        mdof, cdof, k_d: droppers (free DOFs, stiffness), (n_d,) each (n_d = 0 for no
+            dropper test); f0: preload per column (N, n_d); slack: (N, n_d) bool; q: taut
+            forces out (N, n_d); flags: out (N,).
 
     Returns:
         Number of columns whose droppers need the slack LCP.
@@ -603,17 +604,52 @@ def _solve_principal(q, g, sk, idx, ns, wss, mu):
 
 
 @njit
-def distributed_nodal(indptr, indices, data, q, f, m):
-    """f[i, k] = sum_j L[i, j] q[j, k] (CSR L (n, 2 n_s), q (2 n_s, N)), columns < m.
+def distributed_nodal_rows(cols, coef, q, f, m, f_const):
+    """f[i, k] = sum_j L[i, j] q[j, k] for columns k < m, L's rows padded to the same
+    number of entries (cols, coef (n, w), `padded_rows`; a padding entry adds exactly 0),
+    plus a constant nodal load f_const (n + 1, N) when it has columns (a built line's
+    member over the ideal line's matrices; f_const of shape (0, 0): none).
 
-    Each sum runs in a register, entries in CSR order from 0.0 (accumulating in f[i, k]
-    chained every add through a store and a load: measured 8x slower for one member)."""
-    for k in range(m):
-        for i in range(indptr.size - 1):
+    Each sum runs in a register from 0.0 (or f_const[i, k]), entries in CSR order; the
+    fixed trip count lets the rows overlap (2x faster for w = 3 than CSR rows accumulated
+    in f)."""
+    n, w = cols.shape
+    const = f_const.shape[1] > 0
+    if q.shape[1] == 1 and m == 1 and w == 3 and not const:  # one member: contiguous
+        q1, f1 = q[:, 0], f[:, 0]
+        for i in range(n):
             t = 0.0
-            for jj in range(indptr[i], indptr[i + 1]):
-                t = t + data[jj] * q[indices[jj], k]
+            t = t + coef[i, 0] * q1[cols[i, 0]]
+            t = t + coef[i, 1] * q1[cols[i, 1]]
+            t = t + coef[i, 2] * q1[cols[i, 2]]
+            f1[i] = t
+        return
+    for k in range(m):
+        for i in range(n):
+            t = f_const[i, k] if const else 0.0
+            for c in range(w):
+                t = t + coef[i, c] * q[cols[i, c], k]
             f[i, k] = t
+
+
+def padded_rows(indptr: np.ndarray, indices: np.ndarray, data: np.ndarray):
+    """CSR rows as (cols, coef), each (n, max entries per row), for
+    `distributed_nodal_rows` (padding: coefficient 0 at the row's first column, or
+    column 0 for an empty row)."""
+    n = indptr.size - 1
+    cnt = np.diff(indptr)
+    w = max(int(cnt.max(initial=0)), 1)
+    cols = np.zeros((n, w), dtype=np.int64)
+    coef = np.zeros((n, w))
+    first = np.zeros(n, dtype=np.int64)
+    nz = cnt > 0
+    first[nz] = indices[indptr[:-1][nz]]
+    cols[:] = first[:, None]
+    rows = np.repeat(np.arange(n), cnt)
+    pos = np.arange(indices.size) - indptr[rows]
+    cols[rows, pos] = indices
+    coef[rows, pos] = data
+    return cols, coef
 
 
 @njit(inline="always")  # no call (and no array refcounting) per row
@@ -740,7 +776,8 @@ def gather_rows(src, rows, slot, offset, out):
 
 @njit
 def dropper_forces(u, v, slot, mdof, cdof, k_d, f0, br, slack, use_slack, out):
-    """Dropper forces [N] per member (N, n_d): taut F0 + k (e + beta_R de/dt), 0 if slack."""
+    """Dropper forces [N] per member (N, n_d): taut F0 + k (e + beta_R de/dt), 0 if slack;
+    F0 per column, f0 (N, n_d)."""
     for k in range(out.shape[0]):
         col = slot[k]
         for j in range(mdof.size):
@@ -754,10 +791,10 @@ def dropper_forces(u, v, slot, mdof, cdof, k_d, f0, br, slack, use_slack, out):
                 t = t + u[mj, col]
                 t = t - u[cj, col]
                 t = t * k_d[j]
-                out[k, j] = t + f0[j]
+                out[k, j] = t + f0[col, j]
             else:  # as the reference without slack droppers
                 e = u[mj, col] - u[cj, col] + br * (v[mj, col] - v[cj, col])
-                out[k, j] = e * k_d[j] + f0[j]
+                out[k, j] = e * k_d[j] + f0[col, j]
 
 
 def scaled_factor_rows(factor: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -38,9 +38,10 @@ def scenario_planes(scenario) -> str:
     return planes
 
 
-def build_catenary(scenario, planes: str):
+def build_catenary(scenario, planes: str, ideal: bool = False):
     """The catenary model of the scenario (spans and element size overrides applied), on
-    the scenario's track (`track_alignment`) when it has one."""
+    the scenario's track (`track_alignment`) when it has one; with `ideal`, the line as
+    designed (no imperfections, no climate)."""
     sec, source = scenario.catenary, scenario.source
     try:
         spec = load_catenary(sec.name)
@@ -51,7 +52,7 @@ def build_catenary(scenario, planes: str):
     try:
         imp = scenario.imperfections or spec.imperfections
         track = track_alignment(scenario)
-        if imp is not None or scenario.climate is not None:  # the built line
+        if not ideal and (imp is not None or scenario.climate is not None):  # the built line
             if track is not None:
                 raise InputError(source, "track", "imperfections and climate loads are not "
                                  "supported on a curved track yet (give one or the other)")

@@ -112,6 +112,8 @@ class EnsembleWind:
         self._vert, _ = kern.stack_padded(vert)
         self._dt = np.array(dt, dtype=float)
         self._t_end = np.array([(m - 1) * d for m, d in zip(nt, dt, strict=True)])
+        # below this time no member's field has ended (the per-step check is skipped)
+        self._t_end_min = float(np.min(self._t_end[self.on_wires])) * (1.0 + 1e-12)
         self._left, self._right = np.array(left), np.array(right)
         self._weight = np.array(weight)
         self._drag = {w: first.loads[w].drag for w in WIRES}
@@ -176,17 +178,29 @@ class EnsembleWind:
         if not self._any_wires or (self._calls - 1) % self.update_every:
             return
         act = self.on_wires if active is None else (self.on_wires & np.asarray(active, bool))
-        late = act & (t_s > self._t_end * (1.0 + 1e-12) + 1e-9)
-        if late.any():
-            k = int(np.flatnonzero(late)[0])
-            raise ValueError(f"t = {t_s} s is outside the wind field of member {k} "
-                             f"(0..{self._t_end[k]} s)")
+        if t_s > self._t_end_min:  # some field may end before t_s
+            late = act & (t_s > self._t_end * (1.0 + 1e-12) + 1e-9)
+            if late.any():
+                k = int(np.flatnonzero(late)[0])
+                raise ValueError(f"t = {t_s} s is outside the wind field of member {k} "
+                                 f"(0..{self._t_end[k]} s)")
         lateral = "lateral" in _planes(cat)
         if self.path == "reference":
             self._catenary_reference(t_s, cat, act, lateral)
             return
         kern.node_wind(t_s, act, self._lat, self._vert, self._nt, self._dt, self._left,
                        self._right, self._weight, self._wind_y, self._wind_z, self._row)
+        target = getattr(cat, "wire_load_target", None)
+        if target is not None and getattr(cat, "path", None) == "kernel":
+            # velocities read and loads written in the integrator's own arrays, one call
+            for wire in WIRES:
+                qy, qz = self._q[wire]
+                into = target(wire)
+                kern.wire_loads_columns(act, self._wind_y, self._wind_z, *into[:6],
+                                        self._wire_velocity, self._drag[wire],
+                                        self._lift[wire], self._hrd[wire], qy, qz, *into[6:])
+            cat.distributed_loads_written()
+            return
         for wire in WIRES:
             if self._wire_velocity:
                 cat.wire_state(wire, self._pos_y, self._pos_z, self._vel_y, self._vel_z)

@@ -173,3 +173,43 @@ def stack_padded(arrays, dtype=float) -> tuple[np.ndarray, np.ndarray]:
     for m, a in enumerate(arrays):
         out[m, : a.shape[0]] = a
     return out, n
+
+
+@njit
+def wire_loads_columns(active, wind_y, wind_z, v_lat, rows_lat, v_vert, rows_vert, slot,
+                       lateral, velocity, drag, lift, half_rho_d, out_fy, out_fz, q_lat,
+                       q_vert, base):  # pragma: no cover - compiled
+    """`wire_loads` reading the wire's velocity from an ensemble integrator's state and
+    writing the loads into its distributed-load columns as well (bit-identical to
+    `wire_state` + `wire_loads` + `set_distributed_loads`).
+
+    Args:
+        v_lat, v_vert: velocity state of the lateral and vertical planes (n + 1, N) (the
+            vertical one stands in for a missing lateral plane); rows_lat, rows_vert: the
+            wire's DOF row of each station (n_s,) (the padding row n where constrained).
+        slot: column of each member (N,); lateral: the model has the lateral plane;
+        velocity: include the wire's velocity (aerodynamic damping).
+        out_fy, out_fz: (N, n_s) loads [N/m]; q_lat, q_vert: the integrator's station
+            loads (2 n_s, N), rows base .. base + n_s - 1 written for this wire.
+    """
+    n_members, n_s = out_fy.shape
+    for k in range(n_members):
+        if not active[k]:
+            continue
+        col = slot[k]
+        for n in range(n_s):
+            vy, vz = 0.0, 0.0
+            if velocity:
+                vz = v_vert[rows_vert[n], col]
+                if lateral:
+                    vy = v_lat[rows_lat[n], col]
+            ry = wind_y[k, n] - vy
+            rz = wind_z[k, n] - vz
+            q = math.sqrt(ry * ry + rz * rz) * half_rho_d[k, n]
+            fy = (drag[n] * ry - lift[n] * rz) * q
+            fz = (drag[n] * rz + lift[n] * ry) * q
+            out_fy[k, n] = fy
+            out_fz[k, n] = fz
+            q_vert[base + n, col] = fz
+            if lateral:
+                q_lat[base + n, col] = fy

@@ -61,7 +61,8 @@ def run_members(scenarios: Sequence, progress: Callable[[int, int], None] | None
     if run_ensemble is not None and built:
         try:
             results = run_ensemble([sc for _, sc, _ in built],
-                                   surface_offsets=stacked_offsets([m for _, _, m in built]))
+                                   surface_offsets=stacked_offsets([m for _, _, m in built]),
+                                   line_models=[m for _, _, m in built])
         except (ValueError, TypeError, NotImplementedError):
             results = None  # members the ensemble cannot share: one by one below
         if results is not None:
