@@ -44,6 +44,12 @@ C_A0 = 11
 C_AL = 12      # HHT alpha (0: Newmark)
 C_BR = 13      # Rayleigh beta [s] (dropper damping force)
 N_COEF = 14
+ROWWISE_MIN_MEMBERS = 12
+"""Running members from which `fe_step` sweeps the rows once for all members (inner loops
+over the members) instead of running the one-member code column by column (strided
+state, contiguous work). Measured per member-step on EN 50318 (4 800 DOF, loaded 2-core
+machine): column by column 223 / 216 / 241 / 313 us at N = 2 / 4 / 8 / 16, row-wise
+391 / 304 / 291 / 280 us (one member alone: 195 us); both give the same bits."""
 
 
 @njit(inline="always")  # no call (and no array refcounting) per row
@@ -482,6 +488,13 @@ def fe_step(lf, lb, dinv, mb, md, c, u, v, a, f, fp, y, w, acc, pl_dof, pl_val, 
         _forward_one(lf, md, dinv, c, hht, u1, v1, a1, f.reshape(r), fp.reshape(r), y1,
                      w.reshape(r))
         _backward_one(lb, dinv, c, u1, v1, a1, y1)
+    elif m < ROWWISE_MIN_MEMBERS:  # member by member: the one-member code on columns
+        r = u.shape[0]
+        y1, w1 = y.reshape(-1)[:r], w.reshape(-1)[:r]  # contiguous work
+        for k in range(m):
+            uk, vk, ak = u[:, k], v[:, k], a[:, k]
+            _forward_one(lf, md, dinv, c, hht, uk, vk, ak, f[:, k], fp[:, k], y1, w1)
+            _backward_one(lb, dinv, c, uk, vk, ak, y1)
     else:
         _forward_many(lf, mb, c, hht, u, v, a, f, fp, y, w, acc, m)
         _backward_many(lb, c, u, v, a, y, m)
