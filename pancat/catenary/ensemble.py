@@ -53,6 +53,7 @@ class KernelPlane:
                                          hht_alpha)
         self.n = n = st.n
         self.lf, self.lb = kn.scaled_factor_rows(st.factor.factor)
+        self.dinv = np.ascontiguousarray(self.lf[:, 0])
         self.mb = kn.band_rows(st.m_band)
         self.md = np.ascontiguousarray(st.m_band)
         c = np.zeros(kn.N_COEF)
@@ -67,6 +68,8 @@ class KernelPlane:
         self.u, self.v, self.a = (np.zeros((n + 1, N)) for _ in range(3))
         self.f, self.fp, self.y, self.w = (np.zeros((n + 1, N)) for _ in range(4))
         self.acc = np.zeros(N)
+        self.f_const = np.zeros((0, 0))  # constant nodal load per column, or none
+        self.f0_all = np.zeros((N, 0))   # dropper preloads per column (readouts)
         self._point_buffers(N, 4 * MAX_POINT_LOADS)
         self.no_droppers()
 
@@ -90,25 +93,28 @@ class KernelPlane:
         """No dropper test in this plane (lateral, or slack droppers off)."""
         N = self.u.shape[1]
         self.mdof = self.cdof = np.zeros(0, dtype=np.int64)
-        self.k_d = self.f0 = np.zeros(0)
+        self.k_d = np.zeros(0)
+        self.f0 = np.zeros((N, 0))
         self.slack = np.zeros((N, 0), dtype=bool)
         self.q = np.zeros((N, 0))
         self.flags = np.zeros(N, dtype=np.int64)
 
     def step(self, m: int) -> int:
         """One step of columns 0..m-1; returns how many need the slack LCP."""
-        return kn.fe_step(self.lf, self.lb, self.mb, self.md, self.coef, self.u, self.v, self.a,
-                          self.f, self.fp, self.y, self.w, self.acc, self.pl_dof, self.pl_val,
-                          self.pl_cnt, self.pl_save, m, self.mdof, self.cdof, self.k_d,
-                          self.f0, self.slack, self.q, self.flags)
+        return kn.fe_step(self.lf, self.lb, self.dinv, self.mb, self.md, self.coef, self.u,
+                          self.v, self.a, self.f, self.fp, self.y, self.w, self.acc,
+                          self.pl_dof, self.pl_val, self.pl_cnt, self.pl_save, m, self.mdof,
+                          self.cdof, self.k_d, self.f0, self.slack, self.q, self.flags)
 
     def column_arrays(self) -> list[np.ndarray]:
         """Arrays with one column per member (last axis), permuted by `_arrange`."""
-        return [self.u, self.v, self.a, self.f, self.fp]
+        out = [self.u, self.v, self.a, self.f, self.fp]
+        return out + [self.f_const] if self.f_const.shape[1] else out
 
     def row_arrays(self) -> list[np.ndarray]:
         """Arrays with one row per member (first axis), permuted by `_arrange`."""
-        return [self.pl_dof, self.pl_val, self.pl_cnt, self.slack]
+        out = [self.pl_dof, self.pl_val, self.pl_cnt, self.slack, self.f0_all]
+        return out if self.f0 is self.f0_all else out + [self.f0]
 
 
 class EnsembleIntegrator:
@@ -117,15 +123,20 @@ class EnsembleIntegrator:
     Args:
         model: the built model (shared).
         dt: time step [s].
-        statics: start state of each member (`static_state(...)`) or None (design state).
+        statics: start state of each member (`static_state(...)`) or None (design state),
+            about the model's design state.
         scheme, hht_alpha, slack_droppers, flush_interval: as `CatenaryIntegrator`.
         path: "auto" | "kernel" | "reference" (`pancat.kernels.kernel_path`).
+        line_states: per member, a `pancat.catenary.line.MemberState` (a built line with
+            this model's matrices: its constant nodal load and dropper preload offsets;
+            its static state then includes the member's `u`) or None (the model's own
+            line); kernel path only (ValueError on the reference path).
     """
 
     def __init__(self, model: CatenaryModel, dt: float, statics: Sequence,
                  scheme: str = "newmark", hht_alpha: float = -0.05,
                  slack_droppers: bool | None = None, flush_interval: int = 100,
-                 path: str = "auto"):
+                 path: str = "auto", line_states: Sequence | None = None):
         if not dt > 0.0:
             raise ValueError(f"dt must be > 0, got {dt}")
         statics = list(statics)
@@ -142,6 +153,9 @@ class EnsembleIntegrator:
         use = model.spec.droppers.slack if slack_droppers is None else slack_droppers
         self._use_slack = bool(use and self._n_d)
         self.member_time_s = np.zeros(N)
+        self.line_states = [None] * N if line_states is None else list(line_states)
+        if len(self.line_states) != N:
+            raise ValueError(f"{len(self.line_states)} line states for {N} members")
         self.path = kernel_path(path)
         if self.path == "kernel":
             try:
@@ -152,6 +166,9 @@ class EnsembleIntegrator:
                 kernel_failed("catenary.fe_step", exc)
                 self.path = "reference"
         if self.path == "reference":
+            if any(ls is not None for ls in self.line_states):
+                raise ValueError("members on built lines over shared matrices need the "
+                                 "kernel path (run them one by one on the reference path)")
             self._members = [ReferenceIntegrator(model, dt, scheme, hht_alpha, s, use,
                                                  flush_interval) for s in statics]
         self._views: dict[int, object] = {}
@@ -172,8 +189,11 @@ class EnsembleIntegrator:
                     if kp.coef[kn.C_AL] != 0.0:  # HHT: the load before the start holds it
                         kp.fp[: kp.n, k] = p.stiffness @ s.u[name]
             self.kplanes[name] = kp
+        self._init_line_states()
         self.slot = np.arange(N)
         self.running = N
+        self._kp_list = list(self.kplanes.values())
+        self._active_key, self._all_active = None, True
         self.flush_interval = flush_interval  # the kernels flush in every step
         self._init_slack(statics)
         self._init_loads()
@@ -181,6 +201,19 @@ class EnsembleIntegrator:
         for kp in self.kplanes.values():  # compiles (or loads from the cache) every kernel
             kp.step(0)
         self._readout_check()
+
+    def _init_line_states(self) -> None:
+        """Constant nodal loads and dropper preloads of members on built lines."""
+        kp, model, N = self.kplanes["vertical"], self.model, self.n_members
+        f0 = np.tile(np.asarray(model.design.dropper_force_N, dtype=float), (N, 1))
+        if any(ls is not None for ls in self.line_states):
+            kp.f_const = np.zeros((kp.n + 1, N))
+            for k, ls in enumerate(self.line_states):
+                if ls is not None:
+                    kp.f_const[: kp.n, k] = ls.f
+                    kp.f[: kp.n, k] = ls.f  # the load with no distributed load set
+                    f0[k] += ls.dropper_force_offset_N
+        kp.f0_all = f0
 
     def _init_slack(self, statics) -> None:
         kp, model = self.kplanes["vertical"], self.model
@@ -194,7 +227,7 @@ class EnsembleIntegrator:
         self.slack_droppers = sl
         kp.mdof, kp.cdof = mdof.astype(np.int64), cdof.astype(np.int64)
         kp.k_d = np.ascontiguousarray(model.dropper_stiffness_N_per_m, dtype=float)
-        kp.f0 = np.ascontiguousarray(model.design.dropper_force_N, dtype=float)
+        kp.f0 = kp.f0_all
         kp.slack = np.zeros((self.n_members, mdof.size), dtype=bool)
         kp.q = np.zeros((self.n_members, mdof.size))
         for k, s in enumerate(statics):
@@ -219,11 +252,14 @@ class EnsembleIntegrator:
     def _init_loads(self) -> None:
         n_s = self.wire_x.size
         self._dist = {}
+        self._dist_rows = {}
         for name in self.planes:
             p = self._plane_models[name]
             indptr, indices, data = _stack_load_rows(p.load_matrix[0], p.load_matrix[1], n_s)
             q = np.zeros((2 * n_s, self.n_members))
             self._dist[name] = [indptr, indices, data, q, False]  # last: dirty
+            self._dist_rows[name] = kn.padded_rows(indptr, indices, data)
+        self._dirty: set[str] = set()  # planes whose distributed loads changed
         x = self.wire_x
         self.stencils = {}
         self._elem_dofs = {}
@@ -276,7 +312,9 @@ class EnsembleIntegrator:
         self.steady_arm_uplift(np.empty((N, self._arm_rows.size)))
         self.dropper_forces(np.empty((N, self._n_d)))
         self.set_contact_loads(x, np.zeros((N, 1)), None)
-        kn.distributed_nodal(*self._dist["vertical"][:4], self.kplanes["vertical"].f, 0)
+        kv = self.kplanes["vertical"]
+        kn.distributed_nodal_rows(*self._dist_rows["vertical"], self._dist["vertical"][3],
+                                  kv.f, 0, kv.f_const)
         kp = self.kplanes["vertical"]
         if self.slack_droppers is not None:
             kp.flags[:] = 0
@@ -358,6 +396,29 @@ class EnsembleIntegrator:
         else:
             rows[:, self.slot] = np.asarray(q, dtype=float).T
         d[4] = True
+        self._dirty.add(plane)
+
+    def wire_load_target(self, wire: str) -> tuple:
+        """Where a compiled load kernel reads the wire's velocity and writes its loads
+        per length (`pancat.kernels.wind_loads.wire_loads_columns`), kernel path only:
+        (v_lat, rows_lat, v_vert, rows_vert, slot, lateral, q_lat, q_vert, base).
+
+        Call `distributed_loads_written` after writing (the nodal loads follow in the
+        next step)."""
+        w = WIRES[wire]
+        base = w * self.wire_x.size
+        kv, rv = self.kplanes["vertical"], self._wire_rows[("vertical", wire)]
+        qv = self._dist["vertical"][3]
+        if "lateral" in self.planes:
+            kl, rl = self.kplanes["lateral"], self._wire_rows[("lateral", wire)]
+            return kl.v, rl, kv.v, rv, self.slot, True, self._dist["lateral"][3], qv, base
+        return kv.v, rv, kv.v, rv, self.slot, False, qv, qv, base
+
+    def distributed_loads_written(self) -> None:
+        """Loads per length were written through `wire_load_target`."""
+        for name in self.planes:
+            self._dist[name][4] = True
+            self._dirty.add(name)
 
     def set_member_distributed_loads(self, k: int, wire: str, qz, qy) -> None:
         """Distributed loads of member k only, (n_s,) each or None (see
@@ -378,6 +439,7 @@ class EnsembleIntegrator:
             else:
                 rows[:] = q
             d[4] = True
+            self._dirty.add(plane)
 
     # ---------------------------------------------------------------- step
     def step(self, active: np.ndarray | None = None) -> None:
@@ -388,29 +450,50 @@ class EnsembleIntegrator:
                     mem.step()
             self._advance_time(active)
             return
-        self._arrange(active)
+        if active is not None:
+            if not isinstance(active, np.ndarray) or active.dtype != bool:
+                active = np.asarray(active, dtype=bool)
+            key = active.tobytes()  # the arrangement is redone only when the set changes
+            if key != self._active_key:
+                self._arrange(active)
+                self._active_key = key
+                self._all_active = bool(active.all())
+            all_active = self._all_active
+        else:
+            if self.running != self.n_members:
+                self._arrange(None)
+            self._active_key, all_active = None, True
         m = self.running
-        self.update_distributed_loads()
-        for kp in self.kplanes.values():
-            need = kp.step(m)
-            if need:
+        if self._dirty:
+            self.update_distributed_loads()
+        for kp in self._kp_list:
+            if kp.step(m):
                 self._slack_lcp(kp, m)
-        self._advance_time(active)
+        self.time_s += self.dt
+        if all_active:
+            self.member_time_s += self.dt
+        else:
+            np.add(self.member_time_s, self.dt, out=self.member_time_s, where=active)
 
     def update_distributed_loads(self) -> None:
         """Nodal loads of the distributed loads set since the last step (all members)."""
-        for name, kp in self.kplanes.items():
-            d = self._dist[name]
-            if d[4]:
-                kn.distributed_nodal(d[0], d[1], d[2], d[3], kp.f, self.n_members)
-                d[4] = False
+        for name in tuple(self._dirty):
+            self._nodal(name)
+
+    def _nodal(self, name: str) -> None:
+        d = self._dist[name]
+        cols, coef = self._dist_rows[name]
+        kp = self.kplanes[name]
+        kn.distributed_nodal_rows(cols, coef, d[3], kp.f, self.n_members, kp.f_const)
+        d[4] = False
+        self._dirty.discard(name)
 
     def _advance_time(self, active) -> None:
         self.time_s += self.dt
         if active is None:
             self.member_time_s += self.dt
         else:
-            self.member_time_s[active] += self.dt
+            np.add(self.member_time_s, self.dt, out=self.member_time_s, where=active)
 
     def _arrange(self, active) -> None:
         """Put the active members in the first columns (frozen ones after them)."""
@@ -511,8 +594,8 @@ class EnsembleIntegrator:
             mdof, cdof = md.astype(np.int64), cd.astype(np.int64)
         slack = kp.slack if self.slack_droppers is not None else np.zeros((1, 0), dtype=bool)
         kn.dropper_forces(kp.u, kp.v, slot, mdof, cdof, model.dropper_stiffness_N_per_m,
-                          model.design.dropper_force_N, model.rayleigh[1], slack,
-                          self.slack_droppers is not None, out)
+                          kp.f0_all, model.rayleigh[1], slack, self.slack_droppers is not None,
+                          out)
 
     def member(self, k: int):
         """Read-only view of member k with `CatenaryIntegrator`'s readout API."""
@@ -526,20 +609,23 @@ class EnsembleIntegrator:
 
 
 def _stack_load_rows(contact, messenger, n_s: int):
-    """One CSR (n, 2 n_s) of both wires' load matrices (columns: contact then messenger)."""
+    """One CSR (n, 2 n_s) of both wires' load matrices (columns: contact then messenger;
+    per row the contact wire's entries first, each wire's in its CSR order)."""
     import scipy.sparse as sp
     c, m = sp.csr_matrix(contact), sp.csr_matrix(messenger)
-    n = c.shape[0]
-    indptr = np.zeros(n + 1, dtype=np.int64)
-    indices, data = [], []
-    for i in range(n):
-        for mat, shift in ((c, 0), (m, n_s)):
-            a, b = mat.indptr[i], mat.indptr[i + 1]
-            indices.append(mat.indices[a:b].astype(np.int64) + shift)
-            data.append(mat.data[a:b])
-        indptr[i + 1] = indptr[i] + (c.indptr[i + 1] - c.indptr[i]) \
-            + (m.indptr[i + 1] - m.indptr[i])
-    return indptr, np.concatenate(indices), np.concatenate(data).astype(float)
+    cnt_c, cnt_m = np.diff(c.indptr), np.diff(m.indptr)
+    indptr = np.concatenate([[0], np.cumsum(cnt_c + cnt_m)]).astype(np.int64)
+    # position of every entry in the stacked rows: contact entries of row i from indptr[i],
+    # messenger entries after them
+    rows_c = np.repeat(np.arange(cnt_c.size), cnt_c)
+    rows_m = np.repeat(np.arange(cnt_m.size), cnt_m)
+    pos_c = indptr[rows_c] + (np.arange(rows_c.size) - c.indptr[rows_c])
+    pos_m = indptr[rows_m] + cnt_c[rows_m] + (np.arange(rows_m.size) - m.indptr[rows_m])
+    indices = np.empty(indptr[-1], dtype=np.int64)
+    data = np.empty(indptr[-1])
+    indices[pos_c], data[pos_c] = c.indices, c.data
+    indices[pos_m], data[pos_m] = m.indices.astype(np.int64) + n_s, m.data
+    return indptr, indices, data
 
 
 def _is_compile_error(exc: BaseException) -> bool:
