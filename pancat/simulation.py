@@ -22,6 +22,7 @@ others. `run_scenario` is an ensemble of one. `prepare_run` builds one run as a
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -161,10 +162,17 @@ def _has_line(scenario) -> bool:
     if getattr(scenario, "imperfections", None) is not None \
             or getattr(scenario, "climate", None) is not None:
         return True
+    return _file_has_imperfections(str(scenario.catenary.name))
+
+
+@functools.lru_cache(maxsize=64)
+def _file_has_imperfections(name: str) -> bool:
+    """The catenary file carries an ``[imperfections]`` table (read once per name: a sweep
+    keys every case)."""
     from pancat.catenary.spec import load_catenary
 
     try:
-        return load_catenary(scenario.catenary.name).imperfections is not None
+        return load_catenary(name).imperfections is not None
     except InputError:
         return False
 
