@@ -505,6 +505,7 @@ def run_ensemble(scenarios: Sequence, out_dirs: Sequence | None = None,
     recorders = [()] * n if recorders is None else [list(r) for r in recorders]
     if not len(out_dirs) == len(recorders) == n:
         raise ValueError("give one out_dir and recorder list per member")
+    recorders = [_with_provenance(s, r) for s, r in zip(scenarios, recorders, strict=True)]
     prep = prepare_ensemble(scenarios, model, wind_fields, surface_offsets, line_models)
     loop, parts, metas, model = prep.loop, prep.parts, prep.metas, prep.model
     store, interval = loop.store, loop.record_interval
@@ -555,6 +556,18 @@ def run_ensemble(scenarios: Sequence, out_dirs: Sequence | None = None,
         results.append(RunResult(summary, series, outcome.status, outcome,
                                  None if out_dir is None else Path(out_dir), support))
     return results
+
+
+def _with_provenance(scenario, recorders) -> list:
+    """The member's recorders, with a `ProvenanceRecorder` first unless the caller gave
+    one (a sweep passes its own, with the field's synthesis length): every summary says
+    how it was made, also from a direct Python call."""
+    from pancat.recorders.provenance import ProvenanceRecorder
+
+    recorders = list(recorders)
+    if any(isinstance(r, ProvenanceRecorder) for r in recorders):
+        return recorders
+    return [ProvenanceRecorder(scenario), *recorders]
 
 
 def _scene_of(model):
