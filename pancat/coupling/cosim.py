@@ -167,16 +167,6 @@ class MemberHandle:
         """Contact force of each pantograph on the wire [N]."""
         return self._rows(self.ensemble.work[:, ck.WK_FORCE:ck.WK_FORCE + 3])
 
-    @property
-    def dewired_at(self) -> tuple | None:
-        """(time [s], x [m], pantograph name, offset [m]) of the dewirement, or None."""
-        out = self.ensemble.outcomes[self.k]
-        if out is None or not out.dewirement:
-            return None
-        e = out.extra
-        return (e["dewirement_time_s"], e["dewirement_position_m"],
-                e["dewirement_pantograph"], e["dewirement_offset_m"])
-
 
 class CoSimulation(MemberHandle):
     """The coupled loop of one run (see module docstring): an ensemble of one.

@@ -266,15 +266,6 @@ class EnsembleWind:
             out[k, p] = self._seen_out[m]
         return out
 
-    def member_hooks(self, k: int):
-        """Single-run `LoopHooks` of member k (its own objects; None parts where off)."""
-        c = self.couplings[k]
-        if c is None:
-            from pancat.coupling.cosim import LoopHooks
-
-            return LoopHooks()
-        return c.hooks()
-
 
 def make_ensemble_wind(scenarios: Sequence, model, pantographs_per_member,
                        fields: Sequence | None = None, path: str = "auto") -> EnsembleWind:
