@@ -17,10 +17,11 @@ from pancat.sweep.cases import run_scenario_case
 
 DEMO = scenarios_dir() / "sweeps" / "two_span_demo.toml"
 TIMING_KEYS = {"wall_time_s", "setup_time_s", "sweep_catenary_cache", "sweep_wind_field"}
+NOT_PHYSICS = TIMING_KEYS | {"provenance"}  # how the run was made (seed, command line)
 
 
 def _physics(summary: dict) -> dict:
-    return {k: v for k, v in summary.items() if k not in TIMING_KEYS}
+    return {k: v for k, v in summary.items() if k not in NOT_PHYSICS}
 
 
 @pytest.fixture(scope="module")
