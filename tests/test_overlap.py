@@ -221,12 +221,19 @@ def test_two_lengths_agree_with_one_away_from_overlap_and_anchors(one_and_two_le
         stats["one", BEFORE].std_force_N, rel=0.01)
 
 
-@pytest.mark.xfail(strict=True, reason="open: sigma after the overlap is 2.0 % below the "
-                   "one-length line (the pantograph still rings from the incoming wire's "
-                   "touch-down, ~190 N at 540 m; the second length's waves reflect at its "
-                   "anchor at 486 m); see docs/guide/overlaps.md")
+@pytest.mark.xfail(strict=True, reason="physical: sigma after the overlap is 2.0 % below "
+                   "the one-length line; the second length's wave field (at rest until the "
+                   "touch-down at 540 m, reflected at its anchor at 486 m) settles to 1 % "
+                   "only ~8 spans after the overlap, not 2; see docs/guide/overlaps.md")
 def test_sigma_after_the_overlap_agrees_with_one_length(one_and_two_lengths):
-    """The issue's band: sigma after the overlap within 1 % of the one-length line's."""
+    """The issue's band: sigma after the overlap within 1 % of the one-length line's.
+
+    The window and the reference meet the issue's condition: spans 15-18 start two spans
+    after the overlap (648 m) and end two spans before the common end anchor (1080 m), and
+    the one-length ln5 of the same extent shares that anchor (its effect on sigma, +3 %
+    against a 30-span ln5, is the same on both lines and cancels in the ratio). The
+    deviation is measured to be a transient of the second length, decaying with the
+    distance from the overlap (docs/guide/overlaps.md, "sigma after the overlap")."""
     stats = one_and_two_lengths
     assert stats["two", AFTER].std_force_N == pytest.approx(
         stats["one", AFTER].std_force_N, rel=0.01)
