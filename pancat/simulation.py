@@ -28,6 +28,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
@@ -65,6 +66,11 @@ from pancat.results.run_folder import write_run_folder
 from pancat.results.statistics import filter_from_section
 from pancat.results.summary import summarize_run
 from pancat.results.timeseries import RunTimeSeries
+
+if TYPE_CHECKING:
+    from pancat.config import Scenario
+    from pancat.health import NumericalHealth
+    from pancat.results.statistics import AnalysisWindow
 
 
 @dataclass
@@ -197,14 +203,14 @@ def _keeps_matrices(scenario) -> bool:
 class _MemberParts:
     """What one scenario contributes to an ensemble (built before anything is run)."""
 
-    scenario: object
+    scenario: Scenario
     pans: list
     law: object
     n_steps: int
-    window: object
+    window: AnalysisWindow
     hooks: LoopHooks
     start: StaticStart
-    health: object = None
+    health: NumericalHealth | None = None
 
 
 def _member_parts(scenario, model, wind_field=None, per_member_wind: bool = True
@@ -218,7 +224,9 @@ def _member_parts(scenario, model, wind_field=None, per_member_wind: bool = True
                     wave_speed_ms(model.spec))
     check_stable(health, scenario.run.dt_s, scenario.source)
     window = run_window(scenario, model, pans)
-    parts = _MemberParts(scenario, pans, law, n_steps, window, LoopHooks(), None, health)
+    # the start is set by _start_member (here or, under an ensemble wind, by the caller)
+    parts = _MemberParts(scenario, pans, law, n_steps, window, LoopHooks(),
+                         cast(StaticStart, None), health)
     if per_member_wind:
         parts.hooks = _wind_hooks(scenario, model, pans, wind_field)
         _start_member(parts, model, parts.hooks.static_wire_loads,
@@ -271,7 +279,7 @@ def _meta(parts: _MemberParts, model, support_x) -> RunMeta:
                "raising_transient": run.raising_transient,
                "base_perturbation": any(cp.sway is not None for cp in pans),
                "strip_half_length_m": min(_strip_half_length(cp.panto) for cp in pans),
-               "numerical_health": parts.health.as_dict()},
+               "numerical_health": cast("NumericalHealth", parts.health).as_dict()},
     )
 
 
@@ -328,7 +336,8 @@ def ensemble_catenary(model, dt_s: float, statics: Sequence, path: str = "auto",
     try:
         from pancat.catenary.ensemble import EnsembleIntegrator
     except ImportError:
-        EnsembleIntegrator = None  # noqa: N806
+        # an optional module: None marks it missing
+        EnsembleIntegrator = None  # type: ignore[misc, assignment]  # noqa: N806
     shared = line_states is not None and any(ls is not None for ls in line_states)
     if EnsembleIntegrator is None or kernel_path(path) == "reference":
         if shared:
@@ -509,6 +518,7 @@ def run_ensemble(scenarios: Sequence, out_dirs: Sequence | None = None,
     prep = prepare_ensemble(scenarios, model, wind_fields, surface_offsets, line_models)
     loop, parts, metas, model = prep.loop, prep.parts, prep.metas, prep.model
     store, interval = loop.store, loop.record_interval
+    assert store is not None  # prepare_ensemble started the recording
     # fresh folders, started before any recorder writes into them (e.g. a .rrd)
     builds = [None if d is None else RunFolderBuild(d) for d in out_dirs]
     folders = [None if b is None else b.start() for b in builds]
@@ -549,10 +559,12 @@ def run_ensemble(scenarios: Sequence, out_dirs: Sequence | None = None,
         out_dir = out_dirs[k]
         if out_dir is not None:  # fresh folder: built beside, then swapped in whole
             out = parts[k].scenario.output
-            write_run_folder(folders[k], series, summary,
+            build, folder = builds[k], folders[k]
+            assert build is not None and folder is not None  # built for every out_dir
+            write_run_folder(folder, series, summary,
                              csv=out.timeseries in ("csv", "both"), plots=out.plots,
                              parquet=out.timeseries in ("parquet", "both"))
-            builds[k].commit()
+            build.commit()
         results.append(RunResult(summary, series, outcome.status, outcome,
                                  None if out_dir is None else Path(out_dir), support))
     return results

@@ -14,6 +14,8 @@ full DOF d, or -1. A single wire alone uses 2 DOFs per station (``2 i``, ``2 i +
 
 from __future__ import annotations
 
+from typing import overload
+
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike
@@ -24,6 +26,10 @@ CONTACT, MESSENGER = 0, 1
 DOFS_PER_STATION = 4
 
 
+@overload
+def full_dof(station: np.ndarray, wire: int, slope: bool = False) -> np.ndarray: ...
+@overload
+def full_dof(station: int, wire: int, slope: bool = False) -> int: ...
 def full_dof(station: np.ndarray | int, wire: int, slope: bool = False) -> np.ndarray | int:
     """Full DOF index of a wire's displacement (or slope) at a station."""
     return DOFS_PER_STATION * station + 2 * wire + int(slope)

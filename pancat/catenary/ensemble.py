@@ -23,6 +23,7 @@ on the other members: a member equals its single run (`CatenaryIntegrator`) bit 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import cast
 
 import numpy as np
 
@@ -31,7 +32,7 @@ from pancat.catenary import kernels as kn
 from pancat.catenary.droppers import _MAX_ACTIVE_SET_ITER, SlackDroppers
 from pancat.catenary.loads import WireStencil
 from pancat.catenary.member import MemberView
-from pancat.catenary.model import CatenaryModel
+from pancat.catenary.model import CatenaryModel, PlaneModel
 from pancat.catenary.reference import MAX_POINT_LOADS, WIRES, ReferenceIntegrator
 from pancat.catenary.stepper import PlaneStepper
 from pancat.errors import ModelError
@@ -146,7 +147,9 @@ class EnsembleIntegrator:
         self.n_members = N = len(statics)
         names = ["vertical"] + (["lateral"] if model.lateral is not None else [])
         self.planes = tuple(names)
-        self._plane_models = {"vertical": model.vertical, "lateral": model.lateral}
+        # only the names in self.planes are looked up ("lateral" only when it is not None)
+        self._plane_models = cast(dict[str, PlaneModel],
+                                  {"vertical": model.vertical, "lateral": model.lateral})
         x = model.geometry.station_x
         self.wire_x = x
         self._n_d = model.geometry.dropper_x.size
@@ -193,7 +196,8 @@ class EnsembleIntegrator:
         self.slot = np.arange(N)
         self.running = N
         self._kp_list = list(self.kplanes.values())
-        self._active_key, self._all_active = None, True
+        self._active_key: bytes | None = None
+        self._all_active = True
         self.flush_interval = flush_interval  # the kernels flush in every step
         self._init_slack(statics)
         self._init_loads()
@@ -273,7 +277,7 @@ class EnsembleIntegrator:
     def _init_readout(self) -> None:
         model = self.model
         x = self.wire_x
-        self._read = {}
+        self._read: dict[str, tuple[np.ndarray, np.ndarray, KernelPlane | None]] = {}
         lat = WireStencil(x, np.full(model.lateral_design_full.size, -1),
                           model.lateral_design_full, 0)
         self._lateral_stencil = lat
@@ -521,6 +525,7 @@ class EnsembleIntegrator:
 
     def _slack_lcp(self, kp: KernelPlane, m: int) -> None:
         sl = self.slack_droppers
+        assert sl is not None  # called only with slack droppers on
         lo, hi, off, z = self._win
         done = kn.slack_droppers_step(
             kp.flags, m, kp.q, kp.slack, sl.g, sl.sk, sl._tol, _MAX_ACTIVE_SET_ITER,
@@ -541,8 +546,9 @@ class EnsembleIntegrator:
             return out
         dv, gv, kv = self._read["vertical"]
         dl, gl, kl = self._read["lateral"]
+        assert kv is not None  # the vertical plane always has a kernel plane
         lat = kl is not None
-        ul, vl = (kl.u, kl.v) if lat else (kv.u, kv.v)
+        ul, vl = (kl.u, kl.v) if kl is not None else (kv.u, kv.v)
         bad = kn.contact_readout(self.wire_x, x, self.slot, dv, gv, kv.u, kv.v, lat, dl, gl,
                                  ul, vl, out)
         if bad >= 0:

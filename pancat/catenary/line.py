@@ -41,6 +41,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
+from typing import cast
 
 import numpy as np
 import scipy.sparse as sp
@@ -105,7 +106,8 @@ class LineRealisation:
         """Remaining contact-wire section at x [m] (1 outside a wear file's range) [-]."""
         if self.wear_profile is None:
             return np.full(np.shape(x), self.wear_fraction)
-        return np.interp(x, self.wear_x_m, self.wear_profile, left=1.0, right=1.0)
+        wear_x = cast(np.ndarray, self.wear_x_m)  # set together with wear_profile
+        return np.interp(x, wear_x, self.wear_profile, left=1.0, right=1.0)
 
     @property
     def worn(self) -> bool:
@@ -194,7 +196,7 @@ def realise(imp: ImperfectionSection, spec: CatenarySpec, source: str | None = N
         rng = np.random.default_rng([imp.seed, _PROFILE_STREAM])
         px, pd = synthesise_profile(prof, length, rng, spec.spans.length_m, cutoff)
     if px is not None:
-        pl, ps = split_profile(pd, prof.grid_step_m, cutoff)
+        pl, ps = split_profile(cast(np.ndarray, pd), prof.grid_step_m, cutoff)  # set with px
     wx = wr = None
     if imp.wear.file is not None:
         wx, wr = read_profile_csv(_resolve(imp.wear.file, source), length, imp.wear.max_gap_m,
@@ -253,6 +255,7 @@ def conditions(spec: CatenarySpec, climate: ClimateSection | None, wear_fraction
             m, ei, ei_lat = m * wear_fraction, ei * wear_fraction**2, ei_lat * wear_fraction**2
         t = 0.0 if climate is None else climate.ice_thickness_mm * 1e-3
         if t > 0.0:
+            assert climate is not None  # t > 0 only with a climate
             m += climate.ice_density_kg_m3 * math.pi * t * (wire.diameter_m + t)
             d = wire.diameter_m + 2.0 * t
         tension = wire.tension_N if tension_N is None else tension_N[w]
@@ -418,7 +421,8 @@ def _surface_offset(real: LineRealisation | None, flat_m: float, length_m: float
     if short is None and not along:
         return ContactSurfaceOffset(0.0, length_m, np.full((1, 2), flat_m))
     if short is not None:
-        x = real.profile_x_m
+        assert real is not None  # short comes from real
+        x = cast(np.ndarray, real.profile_x_m)  # set with profile_short_m
         dz = short + flat_m
     else:
         x = WEAR_GRID_M * np.arange(int(math.ceil(length_m / WEAR_GRID_M)) + 1)
@@ -426,6 +430,7 @@ def _surface_offset(real: LineRealisation | None, flat_m: float, length_m: float
     if along:
         table_r = np.linspace(0.5, 1.0, 201)
         table_h = np.array([wear_flat_height(diameter_m, r) for r in table_r])
+        assert real is not None  # along only with a realisation
         dz = dz + np.interp(real.section_fraction_at(x), table_r, table_h)
     return ContactSurfaceOffset(0.0, float(x[1] - x[0]), dz[None, :])
 

@@ -74,6 +74,7 @@ class OverlapModel(CatenaryModel):
     @property
     def n_wires(self) -> int:
         """Contact wires (tension lengths) W."""
+        assert self.lengths is not None  # set by build_overlap_model
         return len(self.lengths)
 
     @property
@@ -84,10 +85,12 @@ class OverlapModel(CatenaryModel):
 
     def wires_at(self, x: float) -> list[int]:
         """Tension lengths whose span covers the world position x [m]."""
+        assert self.extent_m is not None  # set by build_overlap_model
         return [j for j, (a, b) in enumerate(self.extent_m) if a <= x <= b]
 
     def line_coordinate(self, wire: int, x):
         """Line coordinate s [m] of length `wire`'s wire at world x [m]."""
+        assert self.shift_m is not None  # set by build_overlap_model
         return np.asarray(x, dtype=float) + self.shift_m[wire]
 
     def wind_view(self) -> CatenaryModel:
@@ -103,6 +106,7 @@ class OverlapModel(CatenaryModel):
     def world_x(self, s) -> np.ndarray:
         """World x [m] of line coordinates s [m] (each s in its own block)."""
         s = np.asarray(s, dtype=float)
+        assert self.extent_m is not None and self.shift_m is not None  # set by build_overlap_model
         starts = self.extent_m[:, 0] + self.shift_m
         block = np.clip(np.searchsorted(starts, s, side="right") - 1, 0, self.n_wires - 1)
         return s - self.shift_m[block]
@@ -111,6 +115,7 @@ class OverlapModel(CatenaryModel):
 def length_layout(spec: CatenarySpec) -> list[tuple[int, int]]:
     """(first, last) line support index of each tension length."""
     tl = spec.tension_lengths
+    assert tl is not None  # only lines of several tension lengths come here
     out, a = [], 0
     for n in tl.spans:
         out.append((a, a + n))
@@ -121,6 +126,7 @@ def length_layout(spec: CatenarySpec) -> list[tuple[int, int]]:
 def length_geometry(spec: CatenarySpec, j: int, element_size_m: float) -> CatenaryGeometry:
     """Design geometry of tension length j in its local x (module docstring)."""
     tl, g = spec.tension_lengths, spec.geometry
+    assert tl is not None  # only lines of several tension lengths come here
     a, b = length_layout(spec)[j]
     n, n_o, last = b - a, tl.overlap_spans, len(tl.spans) - 1
     local = dataclasses.replace(spec, spans=dataclasses.replace(spec.spans, count=n))
@@ -203,10 +209,13 @@ def _join(spec, h, models, starts, shift, extent, first) -> OverlapModel:
     lateral = (None if models[0].lateral is None
                else _join_planes([m.lateral for m in models], n_st))
     ds = [m.design for m in models]
-    design = VerticalDesign(*(np.concatenate([getattr(d, f) for d in ds]) for f in
-                              ("contact", "messenger", "dropper_force_N", "dropper_length_m",
-                               "contact_support_force_N", "messenger_support_force_N")),
-                            max(d.iterations for d in ds))
+
+    def joined(f: str) -> np.ndarray:
+        return np.concatenate([getattr(d, f) for d in ds])
+
+    design = VerticalDesign(joined("contact"), joined("messenger"), joined("dropper_force_N"),
+                            joined("dropper_length_m"), joined("contact_support_force_N"),
+                            joined("messenger_support_force_N"), max(d.iterations for d in ds))
     arm = np.concatenate([m.arm_support + o for m, o in zip(models, n_sup[:-1], strict=True)])
     return OverlapModel(
         spec, geom, h, vertical, lateral,

@@ -205,6 +205,7 @@ class ReferenceIntegrator(WireView):
 
     def _slack_step(self, st: PlaneStepper) -> None:
         sl, q = self.slack, self._force_buf
+        assert sl is not None  # called only with slack droppers on
         self._taut_forces(st, q)
         if not sl.slack.any() and q.min() >= 0.0:
             return
@@ -213,7 +214,8 @@ class ReferenceIntegrator(WireView):
         sl.slack[idx] = True
         weight = 1.0 + st.al
         for j, mj in zip(idx.tolist(), mu.tolist(), strict=True):
-            st.correct(*sl.windows[j], -weight * mj)
+            window: tuple[int, int, np.ndarray] = sl.windows[j]
+            st.correct(*window, -weight * mj)
             if st.al != 0.0:  # HHT: the slack force is part of the load of this step
                 st.f_prev[sl.mdof[j]] -= mj
                 st.f_prev[sl.cdof[j]] += mj
@@ -221,6 +223,7 @@ class ReferenceIntegrator(WireView):
     def _taut_forces(self, st: PlaneStepper, out: np.ndarray) -> np.ndarray:
         """Taut-model dropper forces F0 + k (e + beta_R de/dt) [N] into out, (n_d,)."""
         sl = self.slack
+        assert sl is not None  # called only with slack droppers on
         sl.elongation(st.v_full, out)
         out *= self.model.rayleigh[1]
         np.take(st.u_full, sl.mdof, out=sl._gather)

@@ -30,7 +30,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import Any, ClassVar, Protocol, cast
 
 import numpy as np
 
@@ -140,6 +140,9 @@ class HertzHuntCrossley:
     stiffness_N_per_m_n: float | None = field(default=None, metadata=checks(positive))
     exponent: float = field(default=HERTZ_EXPONENT, metadata=checks(positive))
     hysteresis_factor_s_per_m: float = field(default=0.2, metadata=checks(nonnegative))
+    # 3/2 α [s/m], set per instance in __post_init__ (declared ClassVar so that the
+    # dataclass does not make it a field).
+    _damping_scale: ClassVar[float]
 
     def __post_init__(self) -> None:
         if self.stiffness_N_per_m_n is None:
@@ -147,7 +150,8 @@ class HertzHuntCrossley:
                 EN50318_CONTACT_STIFFNESS_N_PER_M, REFERENCE_FORCE_N, self.exponent
             )
             object.__setattr__(self, "stiffness_N_per_m_n", k)
-        if not (math.isfinite(self.stiffness_N_per_m_n) and self.stiffness_N_per_m_n > 0.0):
+        k_set = cast(float, self.stiffness_N_per_m_n)
+        if not (math.isfinite(k_set) and k_set > 0.0):
             raise ValueError(f"stiffness_N_per_m_n must be > 0, got {self.stiffness_N_per_m_n}")
         object.__setattr__(self, "_damping_scale", 1.5 * self.hysteresis_factor_s_per_m)
 
@@ -183,7 +187,7 @@ class HertzHuntCrossley:
         if penetration_m <= 0.0:
             return 0.0
         f = (
-            self.stiffness_N_per_m_n
+            cast(float, self.stiffness_N_per_m_n)  # set in __post_init__
             * penetration_m**self.exponent
             * (1.0 + self._damping_scale * penetration_rate_m_per_s)
         )
@@ -193,7 +197,7 @@ class HertzHuntCrossley:
         """Vectorised `force`: δ [m] and δ̇ [m/s] of shape (n,) -> force [N], (n,)."""
         d = np.asarray(penetration_m, dtype=float)
         dp = np.maximum(d, 0.0)
-        f = self.stiffness_N_per_m_n * dp**self.exponent * (
+        f = cast(float, self.stiffness_N_per_m_n) * dp**self.exponent * (
             1.0 + self._damping_scale * np.asarray(rate, dtype=float)
         )
         return np.where(d > 0.0, np.maximum(f, 0.0), 0.0)
@@ -203,7 +207,7 @@ class HertzHuntCrossley:
         if penetration_m <= 0.0:
             return 0.0
         n = self.exponent
-        return n * self.stiffness_N_per_m_n * penetration_m ** (n - 1.0)
+        return n * cast(float, self.stiffness_N_per_m_n) * penetration_m ** (n - 1.0)
 
 
 def _matched_stiffness(k_tangent: float, f_ref: float, n: float) -> float:

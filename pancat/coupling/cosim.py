@@ -33,6 +33,7 @@ import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -48,6 +49,9 @@ from pancat.coupling.ensemble_loop import (
 from pancat.errors import SimulationDiverged
 from pancat.kernels import contact as ck
 from pancat.recorders.base import RunEnd, RunMeta
+
+if TYPE_CHECKING:
+    from pancat.pantograph import Pantograph
 
 __all__ = ["DEFAULT_MAX_FORCE_N", "STATE_CHECK_INTERVAL", "CoSimulation", "CoupledPantograph",
            "DivergenceLimits", "LoopHooks", "LoopOutcome", "MemberHandle"]
@@ -72,7 +76,7 @@ class CoupledPantograph:
     """
 
     name: str
-    panto: object
+    panto: Pantograph
     offset_m: float = 0.0
     base_height_m: float = 0.0
     base_lateral_m: float = 0.0

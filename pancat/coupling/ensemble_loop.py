@@ -31,6 +31,7 @@ import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, cast
 
 import mujoco
 import numpy as np
@@ -43,6 +44,11 @@ from pancat.kernels import kernel_path
 from pancat.recorders.base import StepState
 from pancat.recorders.series_store import CHANNELS_CURRENT, SeriesStore
 from pancat.results.summary import STATUS_DEWIREMENT, STATUS_INTERRUPTED, STATUS_OK
+
+if TYPE_CHECKING:  # cosim imports this module
+    from pancat.catenary.equilibrium import StaticState
+    from pancat.catenary.profile import ContactSurfaceOffset
+    from pancat.coupling.cosim import LoopHooks
 
 DEFAULT_MAX_FORCE_N = 5000.0
 """Contact force taken as unphysical [N]: 40x the EN 50318 static force (120 N) and 14x
@@ -143,8 +149,8 @@ def law_parameters(law) -> tuple[float, float, float, float]:
     if isinstance(law, LinearPenalty):
         return ck.LAW_LINEAR, law.stiffness_N_per_m, law.damping_Ns_per_m, 1.0
     if isinstance(law, HertzHuntCrossley):
-        return (ck.LAW_HERTZ, law.stiffness_N_per_m_n, 1.5 * law.hysteresis_factor_s_per_m,
-                law.exponent)
+        return (ck.LAW_HERTZ, cast(float, law.stiffness_N_per_m_n),
+                1.5 * law.hysteresis_factor_s_per_m, law.exponent)
     raise TypeError(f"the loop has no compiled form of the contact law {law!r}")
 
 
@@ -185,10 +191,10 @@ class Member:
     speed_m_per_s: float
     start_x_m: float
     n_steps: int
-    hooks: object | None = None
-    static: object | None = None
+    hooks: LoopHooks | None = None
+    static: StaticState | None = None
     limits: DivergenceLimits = field(default_factory=DivergenceLimits)
-    surface_offset: object | None = None
+    surface_offset: ContactSurfaceOffset | None = None
 
 
 class DivergenceMonitor:
@@ -414,7 +420,7 @@ class EnsembleLoop:
         self.arm_static = np.zeros((n, cat.steady_arm_x.size))
         cat.steady_arm_uplift(self.arm_static)
         self.support_now = np.zeros((n, cat.steady_arm_x.size))
-        self._design_nodes = None
+        self._design_nodes: dict[tuple[str, str], np.ndarray] | None = None
 
     def _bounds(self, limits: DivergenceLimits) -> tuple[float, float, float]:
         model = self.catenary.model
@@ -447,7 +453,9 @@ class EnsembleLoop:
         n_p = self.n_p
         for k in range(self.n_members):
             sl = slice(k * n_p, (k + 1) * n_p)
-            st = StepState(*(self.cur[i, sl] for i in range(len(CHANNELS_CURRENT))),
+            # mypy cannot count a starred generator: CHANNELS_CURRENT names StepState's
+            # first five fields, in order
+            st = StepState(*(self.cur[i, sl] for i in range(len(CHANNELS_CURRENT))),  # type: ignore[misc, arg-type]
                            wind_m_per_s=self.wind_now[k],
                            support_uplift_m=self.support_now[k]
                            if self.support_now.shape[1] else None,
@@ -456,7 +464,7 @@ class EnsembleLoop:
         self._hook_views = [None] * self.n_members
 
     @property
-    def design_nodes(self) -> dict:
+    def design_nodes(self) -> dict[tuple[str, str], np.ndarray]:
         """Design node positions {(plane, wire): (n_s,)} [m] (for `_check_nodes`)."""
         if self._design_nodes is None:
             model, st = self.catenary.model, np.arange(self.static_x.size)
@@ -565,7 +573,8 @@ class EnsembleLoop:
         out = set()
         for k in np.flatnonzero(self.active & (self.status != ck.ST_RUNNING)).tolist():
             if self.status[k] == ck.ST_DEWIRED:
-                self.states[k].dewired[int(self.stops[k, ck.SP_DEW_P])] = True
+                dew = cast(np.ndarray, self.states[k].dewired)  # set in _build_member_state
+                dew[int(self.stops[k, ck.SP_DEW_P])] = True
             else:
                 out.add(k)
         return out
@@ -578,7 +587,7 @@ class EnsembleLoop:
             for p, cp in enumerate(self.members[kk].pantographs):
                 cp.x_m = float(self.base_x[kk * n_p + p])
 
-    def _record(self, i: int, t: float, i_rec: int, recorders, skip: set) -> None:
+    def _record(self, i: int, t: float, i_rec: int, recorders, skip: set[int] | tuple[()]) -> None:
         """Wind and supports of the recorded step, and the extra recorders that are due."""
         due = []
         if recorders:
@@ -600,6 +609,7 @@ class EnsembleLoop:
                 hooks.wind_seen(t, self.wind_now[k])
                 wind = True
         if i_rec >= 0:
+            assert self.store is not None  # i_rec >= 0 only when recording
             if wind:
                 self.store.wind[i_rec] = self.wind_now.reshape(-1)
             self.store.support[i_rec] = self.support_now
@@ -628,8 +638,8 @@ class EnsembleLoop:
         try:
             cat.step(active)
         except ModelError as exc:
-            for k in np.flatnonzero(active):
-                self._stop(int(k), self._model_error(int(k), exc))
+            for j in np.flatnonzero(active):
+                self._stop(int(j), self._model_error(int(j), exc))
 
     def _model_error(self, k: int, exc: ModelError) -> SimulationDiverged:
         return SimulationDiverged(self.time_s, float(self.base_x[k * self.n_p]), "catenary",
@@ -674,7 +684,7 @@ class EnsembleLoop:
             if self.status[k] in (ck.ST_RUNNING, ck.ST_DEWIRED):
                 self.status[k] = -1
         dewired = self.status[k] == ck.ST_DEWIRED
-        extra = {"steps_done": self.step_index}
+        extra: dict[str, Any] = {"steps_done": self.step_index}
         if error is not None:
             extra.update(diverged_time_s=error.time_s, diverged_position_m=error.position_m,
                          diverged_subsystem=error.subsystem, diverged_reason=error.reason)
@@ -684,7 +694,8 @@ class EnsembleLoop:
                          dewirement_pantograph=self.members[k].pantographs[int(p)].name,
                          dewirement_offset_m=float(offset))
         steps = self.step_index
-        self.outcomes[k] = LoopOutcome(status, bool(dewired), steps, steps * self.dt,
+        # a stop without an error always names its status
+        self.outcomes[k] = LoopOutcome(cast(str, status), bool(dewired), steps, steps * self.dt,
                                        time.perf_counter() - self._wall0, error, extra)
 
     def interrupt(self) -> None:
@@ -722,7 +733,7 @@ class EnsembleLoop:
                     progress(min(self.step_index / n_max, 1.0), self.time_s)
         except KeyboardInterrupt:
             self.interrupt()
-        return list(self.outcomes)
+        return list(cast(list[LoopOutcome], self.outcomes))  # every member has stopped
 
 
 def _member_loads(cat, k: int):

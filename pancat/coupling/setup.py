@@ -191,6 +191,7 @@ def check_track(scenario, model, pans: list[CoupledPantograph]) -> None:
         InputError: naming `track.segments...` (or `run.start_m`) and what is wrong.
     """
     run, src, alignment = scenario.run, scenario.source, track_alignment(scenario)
+    assert alignment is not None  # called only for a scenario on a [track]
     for k, cp in enumerate(pans):
         start = run.start_m - cp.offset_m
         end = start + strip_centre(cp.panto)[0] + run.length_m
@@ -217,12 +218,12 @@ def _check_track_stagger(model, alignment, half: float, src) -> None:
     _, phi = alignment.profiles(station)
     stagger, _ = track_to_canted(design, z_design, phi)
     inside = sx <= alignment.length + 1e-9
-    for i in np.flatnonzero(inside):
-        seg = alignment.segment_of(float(sx[i]))
-        y = float(stagger[g.support_station[i]])
+    for i_s in np.flatnonzero(inside):
+        seg = alignment.segment_of(float(sx[i_s]))
+        y = float(stagger[g.support_station[i_s]])
         if abs(y) > half and alignment.staggers[seg]:
             raise InputError(src, f"track.segments.{seg}.stagger_m", f"stagger {y:+.3f} m at "
-                             f"the support x = {sx[i]:.1f} m is outside the strip's working "
+                             f"the support x = {sx[i_s]:.1f} m is outside the strip's working "
                              f"half-length {half:.3f} m")
     for i in range(sx.size - 1):
         if not (inside[i] and inside[i + 1]):

@@ -94,6 +94,7 @@ class EnsembleWind:
                 weight.append(np.zeros(n_s))
                 hrd.append({w: np.zeros(n_s) for w in WIRES})
                 continue
+            assert c is not None and c.catenary is not None  # on_wires says so
             cw = c.catenary
             nw = cw.node_wind
             lat.append(_pad_columns(nw._lateral, n_sec))
@@ -141,6 +142,7 @@ class EnsembleWind:
             return
         tabs = [tb for _, _, tb in self._tables]
         shapes = {tb.body_wrench.shape[1:] for tb in tabs}
+        self._w_tables: np.ndarray | None
         if len(shapes) == 1:
             self._w_tables, self._w_nt = kern.stack_padded([tb.body_wrench for tb in tabs])
             self._w_times, _ = kern.stack_padded([tb.times_s for tb in tabs])
@@ -212,13 +214,17 @@ class EnsembleWind:
     def _catenary_reference(self, t_s, cat, act, lateral) -> None:
         """Reference path: each member's own `NodeWind` and `WireLoads` (NumPy)."""
         for k in np.flatnonzero(act):
-            self.couplings[k].catenary.node_wind(t_s, self._wind_y[k], self._wind_z[k])
+            c = self.couplings[k]
+            assert c is not None and c.catenary is not None  # act: members with wire wind
+            c.catenary.node_wind(t_s, self._wind_y[k], self._wind_z[k])
         for wire in WIRES:
             if self._wire_velocity:
                 cat.wire_state(wire, self._pos_y, self._pos_z, self._vel_y, self._vel_z)
             qy, qz = self._q[wire]
             for k in np.flatnonzero(act):
-                self.couplings[k].catenary.loads[wire](
+                c = self.couplings[k]
+                assert c is not None and c.catenary is not None  # as above
+                c.catenary.loads[wire](
                     self._wind_y[k], self._wind_z[k], self._vel_y[k], self._vel_z[k],
                     qy[k], qz[k])
             cat.set_distributed_loads(wire, qz=qz, qy=qy if lateral else None)
@@ -289,7 +295,8 @@ def make_ensemble_wind(scenarios: Sequence, model, pantographs_per_member,
     if len(n_p) != 1:
         raise ValueError("ensemble members need the same number of pantographs")
     every = update_steps(next(iter(dts)))
-    couplings, pantos = [], []
+    couplings: list[WindCoupling | None] = []
+    pantos = []
     for scenario, pans, field in zip(scenarios, pantographs_per_member, fields, strict=True):
         pl = [getattr(p, "panto", p) for p in pans]
         pantos.append(pl)
