@@ -69,6 +69,7 @@ from pancat.results.timeseries import RunTimeSeries
 
 if TYPE_CHECKING:
     from pancat.config import Scenario
+    from pancat.coupling.contact import ContactLaw
     from pancat.health import NumericalHealth
     from pancat.results.statistics import AnalysisWindow
 
@@ -204,8 +205,8 @@ class _MemberParts:
     """What one scenario contributes to an ensemble (built before anything is run)."""
 
     scenario: Scenario
-    pans: list
-    law: object
+    pans: list[CoupledPantograph]
+    law: ContactLaw
     n_steps: int
     window: AnalysisWindow
     hooks: LoopHooks

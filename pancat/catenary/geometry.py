@@ -59,15 +59,19 @@ class CatenaryGeometry:
 
     def contact_design_z(self, x: np.ndarray) -> np.ndarray:
         """Design contact-wire height (pre-sag included) [m] at x [m], shape like x."""
-        return np.interp(x, self._key_x, self._key_z)
+        z: np.ndarray = np.interp(x, self._key_x, self._key_z)
+        return z
 
     @property
     def _key_x(self) -> np.ndarray:
-        return np.concatenate([self.support_x, self.dropper_x])[self._key_order]
+        key_x: np.ndarray = np.concatenate([self.support_x, self.dropper_x])[self._key_order]
+        return key_x
 
     @property
     def _key_z(self) -> np.ndarray:
-        return np.concatenate([self.contact_support_z, self.contact_dropper_z])[self._key_order]
+        key_z: np.ndarray = np.concatenate(
+            [self.contact_support_z, self.contact_dropper_z])[self._key_order]
+        return key_z
 
     @property
     def _key_order(self) -> np.ndarray:

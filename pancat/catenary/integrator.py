@@ -34,7 +34,10 @@ ensemble therefore run the same code.
 
 from __future__ import annotations
 
+from typing import Any
+
 from pancat.catenary.ensemble import EnsembleIntegrator
+from pancat.catenary.equilibrium import StaticState
 from pancat.catenary.member import KernelMember
 from pancat.catenary.model import CatenaryModel
 from pancat.catenary.reference import MAX_POINT_LOADS, WIRES, WireKinematics
@@ -61,8 +64,9 @@ class CatenaryIntegrator:
     """
 
     def __init__(self, model: CatenaryModel, dt: float, scheme: str = "newmark",
-                 hht_alpha: float = -0.05, static=None, slack_droppers: bool | None = None,
-                 flush_interval: int = 100, path: str = "auto"):
+                 hht_alpha: float = -0.05, static: StaticState | None = None,
+                 slack_droppers: bool | None = None, flush_interval: int = 100,
+                 path: str = "auto") -> None:
         self.ensemble = EnsembleIntegrator(model, dt, [static], scheme, hht_alpha,
                                            slack_droppers, flush_interval, path)
         self.path = self.ensemble.path
@@ -72,7 +76,7 @@ class CatenaryIntegrator:
         for name in _FAST:  # bound methods: no attribute forwarding per step
             setattr(self, name, getattr(impl, name))
 
-    def __getattr__(self, name: str):
+    def __getattr__(self, name: str) -> Any:
         if name.startswith("__") or name == "_impl":
             raise AttributeError(name)
         return getattr(self._impl, name)

@@ -11,17 +11,23 @@ an ensemble of one; `CatenaryIntegrator` is that facade.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from pancat.catenary.banded import BandedCholesky
 from pancat.catenary.reference import MAX_POINT_LOADS, WIRES, WireKinematics
 from pancat.catenary.wireview import WireView
 
+if TYPE_CHECKING:  # the ensemble imports this module
+    from pancat.catenary.ensemble import EnsembleIntegrator
+
 
 class ColumnState:
     """The state of one member in one plane: views of its column (padded, see `kernels`)."""
 
-    def __init__(self, ens, plane: str, k: int):
+    def __init__(self, ens: EnsembleIntegrator, plane: str, k: int) -> None:
         self._ens, self._kp, self._k = ens, ens.kplanes[plane], k
         self.n = self._kp.n
         st = self._kp.stepper
@@ -33,61 +39,71 @@ class ColumnState:
 
     @property
     def u_full(self) -> np.ndarray:
-        return self._kp.u[:, self.col]
+        out: np.ndarray = self._kp.u[:, self.col]
+        return out
 
     @property
     def v_full(self) -> np.ndarray:
-        return self._kp.v[:, self.col]
+        out: np.ndarray = self._kp.v[:, self.col]
+        return out
 
     @property
     def a_full(self) -> np.ndarray:
-        return self._kp.a[:, self.col]
+        out: np.ndarray = self._kp.a[:, self.col]
+        return out
 
     @property
     def u(self) -> np.ndarray:
-        return self._kp.u[: self.n, self.col]
+        out: np.ndarray = self._kp.u[: self.n, self.col]
+        return out
 
     @property
     def v(self) -> np.ndarray:
-        return self._kp.v[: self.n, self.col]
+        out: np.ndarray = self._kp.v[: self.n, self.col]
+        return out
 
     @property
     def a(self) -> np.ndarray:
-        return self._kp.a[: self.n, self.col]
+        out: np.ndarray = self._kp.a[: self.n, self.col]
+        return out
 
     @property
     def f_ext(self) -> np.ndarray:
         """Distributed nodal loads [N] (as of the last step or set_state), (n,)."""
-        return self._kp.f[: self.n, self.col]
+        out: np.ndarray = self._kp.f[: self.n, self.col]
+        return out
 
     @property
     def f_prev(self) -> np.ndarray:
-        return self._kp.fp[: self.n, self.col]
+        out: np.ndarray = self._kp.fp[: self.n, self.col]
+        return out
 
 
 class _SlackView:
     """``slack`` of a member: ``.slack`` its slack set (n_d,) bool."""
 
-    def __init__(self, ens, k: int):
+    def __init__(self, ens: EnsembleIntegrator, k: int) -> None:
         self._ens, self._k = ens, k
 
     @property
     def slack(self) -> np.ndarray:
-        return self._ens.kplanes["vertical"].slack[self._ens.slot[self._k]]
+        out: np.ndarray = self._ens.kplanes["vertical"].slack[self._ens.slot[self._k]]
+        return out
 
 
 class _DistributedView:
     """``distributed[plane]`` of a member: ``.q[wire]`` (n_s,) loads, ``.out`` nodal loads."""
 
-    def __init__(self, ens, plane: str, k: int):
+    def __init__(self, ens: EnsembleIntegrator, plane: str, k: int) -> None:
         self._ens, self._plane, self._k = ens, plane, k
 
     @property
     def out(self) -> np.ndarray:
-        return self._ens.member(self._k).steppers[self._plane].f_ext
+        out: np.ndarray = self._ens.member(self._k).steppers[self._plane].f_ext
+        return out
 
     @property
-    def q(self) -> dict:
+    def q(self) -> dict[int, np.ndarray]:
         n_s, q = self._ens.wire_x.size, self._ens._dist[self._plane][3]
         col = self._ens.slot[self._k]
         return {w: q[w * n_s:(w + 1) * n_s, col] for w in (0, 1)}
@@ -96,7 +112,7 @@ class _DistributedView:
 class MemberView(WireView):
     """Read-only readouts of member k of a kernel-path ensemble (see module docstring)."""
 
-    def __init__(self, ens, k: int):
+    def __init__(self, ens: EnsembleIntegrator, k: int) -> None:
         self._ens, self._k = ens, k
         self.model, self.dt = ens.model, ens.dt
         self.planes = {name: ens._plane_models[name] for name in ens.planes}
@@ -151,7 +167,7 @@ class MemberView(WireView):
 class KernelMember(MemberView):
     """Member 0 of a kernel-path ensemble of one, with the writers of a single run."""
 
-    def __init__(self, ens):
+    def __init__(self, ens: EnsembleIntegrator) -> None:
         super().__init__(ens, 0)
         self.distributed = {name: _DistributedView(ens, name, 0) for name in ens.planes}
         self._x = np.zeros((1, MAX_POINT_LOADS))
@@ -159,15 +175,17 @@ class KernelMember(MemberView):
         self._fy = np.zeros((1, MAX_POINT_LOADS))
 
     @property
-    def _pl(self) -> dict:
+    def _pl(self) -> dict[str, tuple[Any, Any, list[int]]]:
         """Point loads per plane as (free DOFs, values [N], [count]) (as the reference)."""
-        out = {}
+        out: dict[str, tuple[Any, Any, list[int]]] = {}
         for name, kp in self._ens.kplanes.items():
             col = self._ens.slot[0]
             out[name] = (kp.pl_dof[col], kp.pl_val[col], [int(kp.pl_cnt[col])])
         return out
 
-    def set_point_loads(self, x, fz, fy=None, wire: str = "contact") -> None:
+    def set_point_loads(self, x: Sequence[float] | np.ndarray, fz: Sequence[float] | np.ndarray,
+                        fy: Sequence[float] | np.ndarray | None = None,
+                        wire: str = "contact") -> None:
         """Point forces at positions x [m] along a wire, replacing the previous ones.
 
         Args:
@@ -194,7 +212,8 @@ class KernelMember(MemberView):
         """Remove all point forces."""
         self._ens.clear_point_loads()
 
-    def set_distributed_loads(self, wire: str, qz=None, qy=None) -> None:
+    def set_distributed_loads(self, wire: str, qz: np.ndarray | None = None,
+                              qy: np.ndarray | None = None) -> None:
         """Loads per length [N/m] at the wire's stations (shape (n_s,)), or None for none."""
         if wire not in WIRES:
             raise KeyError(wire)

@@ -32,6 +32,7 @@ the caller must then keep applying). Slack droppers: see `droppers.SlackDroppers
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -39,6 +40,7 @@ import numpy as np
 from pancat.catenary import assembly as asm
 from pancat.catenary.banded import BandedCholesky
 from pancat.catenary.droppers import SlackDroppers
+from pancat.catenary.equilibrium import StaticState
 from pancat.catenary.loads import DistributedLoad, WireStencil
 from pancat.catenary.model import CatenaryModel
 from pancat.catenary.stepper import PlaneStepper
@@ -73,8 +75,8 @@ class ReferenceIntegrator(WireView):
     """
 
     def __init__(self, model: CatenaryModel, dt: float, scheme: str = "newmark",
-                 hht_alpha: float = -0.05, static=None, slack_droppers: bool | None = None,
-                 flush_interval: int = 100):
+                 hht_alpha: float = -0.05, static: StaticState | None = None,
+                 slack_droppers: bool | None = None, flush_interval: int = 100) -> None:
         if not dt > 0.0:
             raise ValueError(f"dt must be > 0, got {dt}")
         self.model, self.dt, self.time_s = model, float(dt), 0.0
@@ -101,7 +103,7 @@ class ReferenceIntegrator(WireView):
                     for name in self.planes}
         WireView.__init__(self, model, self.steppers)
 
-    def _init_slack(self, slack_droppers, static) -> None:
+    def _init_slack(self, slack_droppers: bool | None, static: StaticState | None) -> None:
         model, st = self.model, self.steppers["vertical"]
         use = model.spec.droppers.slack if slack_droppers is None else slack_droppers
         self.slack = None
@@ -139,7 +141,9 @@ class ReferenceIntegrator(WireView):
         st.a[:] = BandedCholesky(p.mass_band, "mass matrix").solve(f)
 
     # ---------------------------------------------------------------- loads
-    def set_point_loads(self, x, fz, fy=None, wire: str = "contact") -> None:
+    def set_point_loads(self, x: Sequence[float] | np.ndarray, fz: Sequence[float] | np.ndarray,
+                        fy: Sequence[float] | np.ndarray | None = None,
+                        wire: str = "contact") -> None:
         """Point forces at positions x [m] along a wire, replacing the previous ones.
 
         Args:
@@ -159,7 +163,8 @@ class ReferenceIntegrator(WireView):
         elif "lateral" in self.planes:
             self._pl["lateral"][2][0] = 0
 
-    def _fill_point_loads(self, plane: str, wire: int, xs, fs) -> None:
+    def _fill_point_loads(self, plane: str, wire: int, xs: Sequence[float] | np.ndarray,
+                          fs: Sequence[float] | np.ndarray) -> None:
         if len(xs) > MAX_POINT_LOADS or len(fs) != len(xs):
             raise ValueError(f"give up to {MAX_POINT_LOADS} positions and as many forces")
         dofs, vals, count = self._pl[plane]

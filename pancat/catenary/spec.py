@@ -19,6 +19,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, cast
 
 from pancat.catenary.imperfections import ImperfectionSection
 from pancat.errors import InputError
@@ -231,9 +232,9 @@ def shipped_catenaries() -> list[str]:
     return sorted(p.stem for p in data_dir("catenaries").glob("*.toml"))
 
 
-def catenary_from_mapping(data: dict, source: str = "<mapping>") -> CatenarySpec:
+def catenary_from_mapping(data: dict[str, Any], source: str = "<mapping>") -> CatenarySpec:
     """Build a CatenarySpec strictly from a parsed TOML mapping (raises InputError)."""
-    return from_mapping(CatenarySpec, data, source=source)
+    return cast(CatenarySpec, from_mapping(CatenarySpec, data, source=source))
 
 
 def load_catenary(name_or_path: str | Path, n_spans: int | None = None) -> CatenarySpec:

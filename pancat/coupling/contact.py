@@ -207,13 +207,15 @@ class HertzHuntCrossley:
         if penetration_m <= 0.0:
             return 0.0
         n = self.exponent
-        return n * cast(float, self.stiffness_N_per_m_n) * penetration_m ** (n - 1.0)
+        k: float = n * cast(float, self.stiffness_N_per_m_n) * penetration_m ** (n - 1.0)
+        return k
 
 
 def _matched_stiffness(k_tangent: float, f_ref: float, n: float) -> float:
     """K [N/m^n] with dF/dδ = k_tangent where K δ^n = f_ref, i.e. δ = n f_ref / k_tangent."""
     delta_ref = n * f_ref / k_tangent
-    return f_ref / delta_ref**n
+    k: float = f_ref / delta_ref**n
+    return k
 
 
 CONTACT_LAWS: dict[str, type] = {
@@ -246,7 +248,8 @@ def make_contact_law(
             f"(allowed: {', '.join(sorted(CONTACT_LAWS))})"
         )
     try:
-        return from_mapping(CONTACT_LAWS[name], dict(params or {}), source=source, path=path)
+        return cast(ContactLaw, from_mapping(CONTACT_LAWS[name], dict(params or {}),
+                                             source=source, path=path))
     except ValueError as exc:
         if isinstance(exc, InputError):
             raise

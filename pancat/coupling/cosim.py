@@ -33,7 +33,7 @@ import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -48,9 +48,12 @@ from pancat.coupling.ensemble_loop import (
 )
 from pancat.errors import SimulationDiverged
 from pancat.kernels import contact as ck
-from pancat.recorders.base import RunEnd, RunMeta
+from pancat.recorders.base import Recorder, RunEnd, RunMeta
 
 if TYPE_CHECKING:
+    from pancat.catenary.equilibrium import StaticState
+    from pancat.catenary.profile import ContactSurfaceOffset
+    from pancat.coupling.contact import ContactLaw
     from pancat.pantograph import Pantograph
 
 __all__ = ["DEFAULT_MAX_FORCE_N", "STATE_CHECK_INTERVAL", "CoSimulation", "CoupledPantograph",
@@ -109,11 +112,11 @@ class LoopHooks:
         wind: the object that built the hooks (`wind_coupling.WindCoupling`), for reports.
     """
 
-    static_wire_loads: dict | None = None
-    on_catenary: Callable | None = None
-    on_pantographs: Callable | None = None
-    wind_seen: Callable | None = None
-    static_uplift_N: list | None = None
+    static_wire_loads: dict[str, Any] | None = None
+    on_catenary: Callable[[float, Any], None] | None = None
+    on_pantographs: Callable[[float, list[CoupledPantograph]], None] | None = None
+    wind_seen: Callable[[float, np.ndarray], object] | None = None
+    static_uplift_N: list[float] | None = None
     wind: object | None = None
 
 
@@ -192,10 +195,14 @@ class CoSimulation(MemberHandle):
             (`CatenaryModel.surface_offset`, None for an ideal line: no cost).
     """
 
-    def __init__(self, catenary, pantographs: Sequence[CoupledPantograph], law,
-                 speed_m_per_s: float, start_x_m: float, hooks: LoopHooks | None = None,
-                 limits: DivergenceLimits = _DEFAULT_LIMITS, static_wire_z=None,
-                 static=None, surface_offset=None):
+    # catenary: a `CatenaryIntegrator`, an ensemble integrator of one or a reference
+    # integrator (duck-typed below)
+    def __init__(self, catenary: Any, pantographs: Sequence[CoupledPantograph],
+                 law: ContactLaw, speed_m_per_s: float, start_x_m: float,
+                 hooks: LoopHooks | None = None, limits: DivergenceLimits = _DEFAULT_LIMITS,
+                 static_wire_z: Callable[..., Any] | None = None,
+                 static: StaticState | None = None,
+                 surface_offset: ContactSurfaceOffset | None = None) -> None:
         if not speed_m_per_s > 0.0:
             raise ValueError(f"speed must be > 0, got {speed_m_per_s}")
         if static is None and static_wire_z is not None:
@@ -224,7 +231,7 @@ class CoSimulation(MemberHandle):
     def state_check_interval(self, value: int) -> None:
         self.ensemble.monitor.interval = int(value)
 
-    def step(self, recorders: Sequence = ()) -> None:
+    def step(self, recorders: Sequence[Recorder] = ()) -> None:
         """Advance all subsystems by one step dt (see module docstring)."""
         self.ensemble.step([recorders] if recorders else None)
 
@@ -234,7 +241,7 @@ class CoSimulation(MemberHandle):
         if err is not None:
             raise err
 
-    def run(self, n_steps: int, recorders: Sequence = (), meta: RunMeta | None = None,
+    def run(self, n_steps: int, recorders: Sequence[Recorder] = (), meta: RunMeta | None = None,
             progress: Callable[[float, float], None] | None = None,
             progress_every: int | None = None) -> LoopOutcome:
         """Run n_steps steps (or until a stop), calling the recorders.
