@@ -38,9 +38,11 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 import scipy.sparse as sp
+from numpy.typing import ArrayLike
 
 from pancat.catenary import assembly as asm
 from pancat.catenary.geometry import CatenaryGeometry, build_geometry
@@ -65,16 +67,17 @@ class OverlapModel(CatenaryModel):
         source: the catenary file (for input errors), or None.
     """
 
-    lengths: list | None = None
-    shift_m: np.ndarray | None = None
-    extent_m: np.ndarray | None = None
-    first_support: np.ndarray | None = None
+    # Set by build_overlap_model: the None defaults only satisfy the dataclass's field
+    # order (fields with defaults in the base), so they are typed as always set.
+    lengths: list[CatenaryModel] = cast("list[CatenaryModel]", None)
+    shift_m: np.ndarray = cast(np.ndarray, None)
+    extent_m: np.ndarray = cast(np.ndarray, None)
+    first_support: np.ndarray = cast(np.ndarray, None)
     source: str | None = None
 
     @property
     def n_wires(self) -> int:
         """Contact wires (tension lengths) W."""
-        assert self.lengths is not None  # set by build_overlap_model
         return len(self.lengths)
 
     @property
@@ -85,13 +88,12 @@ class OverlapModel(CatenaryModel):
 
     def wires_at(self, x: float) -> list[int]:
         """Tension lengths whose span covers the world position x [m]."""
-        assert self.extent_m is not None  # set by build_overlap_model
         return [j for j, (a, b) in enumerate(self.extent_m) if a <= x <= b]
 
-    def line_coordinate(self, wire: int, x):
+    def line_coordinate(self, wire: int, x: ArrayLike) -> np.ndarray:
         """Line coordinate s [m] of length `wire`'s wire at world x [m]."""
-        assert self.shift_m is not None  # set by build_overlap_model
-        return np.asarray(x, dtype=float) + self.shift_m[wire]
+        s: np.ndarray = np.asarray(x, dtype=float) + self.shift_m[wire]
+        return s
 
     def wind_view(self) -> CatenaryModel:
         """This model with its geometry's positions at world x (stations, droppers,
@@ -103,13 +105,13 @@ class OverlapModel(CatenaryModel):
                                    dropper_x=self.world_x(g.dropper_x))
         return dataclasses.replace(self, geometry=geom)
 
-    def world_x(self, s) -> np.ndarray:
+    def world_x(self, s: ArrayLike) -> np.ndarray:
         """World x [m] of line coordinates s [m] (each s in its own block)."""
         s = np.asarray(s, dtype=float)
-        assert self.extent_m is not None and self.shift_m is not None  # set by build_overlap_model
         starts = self.extent_m[:, 0] + self.shift_m
         block = np.clip(np.searchsorted(starts, s, side="right") - 1, 0, self.n_wires - 1)
-        return s - self.shift_m[block]
+        x: np.ndarray = s - self.shift_m[block]
+        return x
 
 
 def length_layout(spec: CatenarySpec) -> list[tuple[int, int]]:
@@ -184,13 +186,14 @@ def build_overlap_model(spec: CatenarySpec, element_size_m: float | None = None,
                  np.array([a for a, _ in layout]))
 
 
-def _join(spec, h, models, starts, shift, extent, first) -> OverlapModel:
+def _join(spec: CatenarySpec, h: float, models: list[CatenaryModel], starts: np.ndarray,
+          shift: np.ndarray, extent: np.ndarray, first: np.ndarray) -> OverlapModel:
     geoms = [m.geometry for m in models]
     n_st = np.cumsum([0] + [g.station_x.size for g in geoms])
     n_sup = np.cumsum([0] + [g.support_x.size for g in geoms])
     n_sp = np.cumsum([0] + [g.support_x.size - 1 for g in geoms])
 
-    def cat(name, offsets=None):
+    def cat(name: str, offsets: np.ndarray | None = None) -> np.ndarray:
         parts = [getattr(g, name) for g in geoms]
         if offsets is not None:
             parts = [p + o for p, o in zip(parts, offsets, strict=True)]
@@ -206,8 +209,8 @@ def _join(spec, h, models, starts, shift, extent, first) -> OverlapModel:
         contact_support_y=cat("contact_support_y"),
         messenger_support_y=cat("messenger_support_y"))
     vertical = _join_planes([m.vertical for m in models], n_st)
-    lateral = (None if models[0].lateral is None
-               else _join_planes([m.lateral for m in models], n_st))
+    lateral = (None if models[0].lateral is None  # every length has the same planes
+               else _join_planes(cast(list[PlaneModel], [m.lateral for m in models]), n_st))
     ds = [m.design for m in models]
 
     def joined(f: str) -> np.ndarray:

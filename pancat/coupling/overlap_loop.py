@@ -19,12 +19,18 @@ differ from it).
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from pancat.coupling.ensemble_loop import EnsembleLoop, Member
 from pancat.kernels import contact as ck
 from pancat.kernels import contact_wires as cw
+
+if TYPE_CHECKING:
+    from pancat.catenary.overlap import OverlapModel
+    from pancat.recorders.base import SceneGeometry
+    from pancat.recorders.series_store import SeriesStore
 
 STRIP_CENTRE = "strip_centre_height_m"
 """Per-pantograph channel: world height of the strip's centre of mass [m]."""
@@ -45,7 +51,7 @@ class WireSet:
         n_p: pantographs per member P.
     """
 
-    def __init__(self, integrator, model, n_p: int):
+    def __init__(self, integrator: Any, model: OverlapModel, n_p: int) -> None:
         self._cat, self.model = integrator, model
         n, w = integrator.n_members, model.n_wires
         self.n_w, self.n_p = w, n_p
@@ -74,7 +80,7 @@ class WireSet:
         self._cat.contact_wire(self.s_w, self.wires)
         return out
 
-    def set_contact_loads(self, x, fz, fy) -> None:
+    def set_contact_loads(self, x: np.ndarray, fz: np.ndarray, fy: np.ndarray | None) -> None:
         """The loads of every wire (from the contact pass; the arguments are the loop's
         per-pantograph totals, not used)."""
         self._cat.set_contact_loads(self.load_x, self.load_fz,
@@ -83,17 +89,18 @@ class WireSet:
     # the loop's per-step calls, forwarded without `__getattr__` (and its exception for an
     # attribute the integrator does not have)
     @property
-    def members(self):
+    def members(self) -> list[Any] | None:
         """The reference ensemble's integrators, or None (the kernel path)."""
         return self._members
 
-    def step(self, active=None) -> None:
+    def step(self, active: np.ndarray | None = None) -> None:
         self._cat.step(active)
 
-    def steady_arm_uplift(self, out):
-        return self._cat.steady_arm_uplift(out)
+    def steady_arm_uplift(self, out: np.ndarray) -> np.ndarray:
+        uplift: np.ndarray = self._cat.steady_arm_uplift(out)
+        return uplift
 
-    def __getattr__(self, name):
+    def __getattr__(self, name: str) -> Any:
         return getattr(self._cat, name)
 
 
@@ -103,8 +110,8 @@ class OverlapLoop(EnsembleLoop):
     Args: as `EnsembleLoop` (``catenary`` the model's ensemble integrator).
     """
 
-    def __init__(self, catenary, members: Sequence[Member], record_interval: int = 1,
-                 path: str = "auto", wind=None):
+    def __init__(self, catenary: Any, members: Sequence[Member], record_interval: int = 1,
+                 path: str = "auto", wind: Any = None) -> None:
         n_p = len(members[0].pantographs)
         self.wireset = WireSet(catenary, catenary.model, n_p)
         self._record_arrays(1)
@@ -121,7 +128,7 @@ class OverlapLoop(EnsembleLoop):
         self.wrec = np.full((cw.N_WIRE_CHANNELS, n_samples, n_jw), np.nan)
         self.centre_rec = np.full((n_samples, n_jw // self.wireset.n_w), np.nan)
 
-    def start_recording(self, n_samples: int | None = None):
+    def start_recording(self, n_samples: int | None = None) -> SeriesStore:
         if n_samples is None:
             n_samples = max(m.n_steps for m in self.members) // self.record_interval + 1
         self._record_arrays(n_samples)
@@ -138,7 +145,7 @@ class OverlapLoop(EnsembleLoop):
                            self.static_nodes, self.active, self.status, self.stops, ws.load,
                            self.cur, rec, counts, ws.wcur, self.wrec, self.centre_rec)
 
-    def _apply_wires(self, *args):
+    def _apply_wires(self, *args: Any) -> Any:
         """The contact pass on every wire (in place of `contact_apply`; its arguments but
         the last two, t and i_rec, are bound in `_wire_args`)."""
         if self._wires_first:  # compiled on the first call, or its Python form
@@ -155,10 +162,10 @@ class OverlapLoop(EnsembleLoop):
         """Member k's per-wire channels per pantograph: {channel: (n_recorded,)}."""
         n = int(self.store.counts[k]) if self.store is not None else 0
         names = wire_channel_names(self.wireset.n_w)
-        out = []
+        out: list[dict[str, np.ndarray]] = []
         for p in range(self.n_p):
             j = k * self.n_p + p
-            cols = {}
+            cols: dict[str, np.ndarray] = {}
             for w in range(self.wireset.n_w):
                 jw = j * self.wireset.n_w + w
                 for c in range(cw.N_WIRE_CHANNELS):
@@ -168,7 +175,7 @@ class OverlapLoop(EnsembleLoop):
         return out
 
 
-def world_scene(geo, model):
+def world_scene(geo: SceneGeometry, model: OverlapModel) -> SceneGeometry:
     """A `SceneGeometry` of an `OverlapModel` at world x: each tension length's wires as
     their own line strips (``contact_wire_<j>``, ``messenger_wire_<j>``: no strip runs
     from one length's anchor to the next's), droppers and steady arms moved from the line
@@ -176,13 +183,13 @@ def world_scene(geo, model):
     import dataclasses
 
     bounds = np.cumsum([0] + [m.geometry.station_x.size for m in model.lengths])
-    wires = {}
+    wires: dict[str, np.ndarray] = {}
     for key, nodes in geo.wires.items():
         for j in range(model.n_wires):
             part = np.array(nodes[bounds[j]:bounds[j + 1]], float)
             part[:, 0] -= model.shift_m[j]
             wires[f"{key}_{j}"] = part
-    segments = {}
+    segments: dict[str, np.ndarray] = {}
     for key, seg in geo.segments.items():
         seg = np.array(seg, float)
         if seg.size:

@@ -12,16 +12,23 @@ file and the field.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from pancat.catenary.overlap import build_overlap_model
+from pancat.catenary.overlap import OverlapModel, build_overlap_model
 from pancat.coupling.start import strip_centre
 from pancat.errors import InputError
 from pancat.resources import data_dir, resolve_named_file
 
+if TYPE_CHECKING:
+    from pancat.catenary.spec import CatenarySpec
+    from pancat.config import Scenario
+    from pancat.coupling.cosim import CoupledPantograph
 
-def build_overlap_catenary(scenario, spec, planes: str):
+
+def build_overlap_catenary(scenario: Scenario, spec: CatenarySpec, planes: str
+                           ) -> OverlapModel:
     """The `OverlapModel` of a scenario's catenary (a file with tension lengths).
 
     Raises:
@@ -46,7 +53,8 @@ def build_overlap_catenary(scenario, spec, planes: str):
     return model
 
 
-def check_overlap_run(scenario, model, pans) -> None:
+def check_overlap_run(scenario: Scenario, model: OverlapModel,
+                      pans: list[CoupledPantograph]) -> None:
     """Start on one wire, every wire in running on the strip (see module docstring).
 
     Raises:
@@ -68,7 +76,7 @@ def check_overlap_run(scenario, model, pans) -> None:
     check_staggers(model, half, base_y)
 
 
-def check_staggers(model, half_m: float, base_y_m: float = 0.0) -> None:
+def check_staggers(model: OverlapModel, half_m: float, base_y_m: float = 0.0) -> None:
     """Every contact wire at running height lies within the strip's working half-length.
 
     Raises:

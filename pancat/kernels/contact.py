@@ -33,6 +33,8 @@ from __future__ import annotations
 import math
 import sys
 import weakref
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -62,7 +64,8 @@ N_STOPS = 8
 _ARRAYS: weakref.WeakValueDictionary = weakref.WeakValueDictionary()
 
 
-def compiled_or_python(kernel, *args):
+def compiled_or_python(kernel: Callable[..., Any], *args: Any
+                       ) -> tuple[Callable[..., Any], Any]:
     """Call `kernel(*args)`; if numba fails to compile it, say so once (stderr) and call
     its Python function instead. Returns (the function to use from now on, its result)."""
     py = getattr(kernel, "py_func", None)
