@@ -18,7 +18,9 @@ Physics of each plane (DOF layout in `assembly`):
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -28,6 +30,10 @@ from pancat.catenary import curved, statics
 from pancat.catenary.banded import BandedCholesky
 from pancat.catenary.geometry import CatenaryGeometry, build_geometry
 from pancat.catenary.spec import CatenarySpec
+
+if TYPE_CHECKING:
+    from pancat.catenary.statics import VerticalDesign
+    from pancat.pantograph.track import TrackAlignment
 
 PLANES = ("vertical", "both")
 
@@ -55,7 +61,7 @@ class PlaneModel:
     mass_band: np.ndarray
     stiffness_band: np.ndarray
     design_full: np.ndarray
-    load_matrix: dict
+    load_matrix: dict[int, sp.csr_matrix]
 
     @property
     def n_dof(self) -> int:
@@ -112,7 +118,7 @@ class CatenaryModel:
 
 
 def build_model(spec: CatenarySpec, element_size_m: float | None = None,
-                planes: str = "vertical", track=None) -> CatenaryModel:
+                planes: str = "vertical", track: TrackAlignment | None = None) -> CatenaryModel:
     """Mesh, form-find and assemble a catenary.
 
     Args:
@@ -131,8 +137,9 @@ def build_model(spec: CatenarySpec, element_size_m: float | None = None,
 
 
 def build_model_from(spec: CatenarySpec, element_size_m: float | None = None,
-                     planes: str = "vertical", geometry=None, adjust=None,
-                     track=None) -> CatenaryModel:
+                     planes: str = "vertical", geometry: CatenaryGeometry | None = None,
+                     adjust: Callable[..., VerticalDesign] | None = None,
+                     track: TrackAlignment | None = None) -> CatenaryModel:
     """`build_model` with an optional given geometry and a built-state adjustment.
 
     Args:
@@ -190,7 +197,7 @@ def build_model_from(spec: CatenarySpec, element_size_m: float | None = None,
 
 
 def contact_wire_properties(spec: CatenarySpec, geom: CatenaryGeometry | None,
-                            lateral: bool = False) -> tuple:
+                            lateral: bool = False) -> tuple[Any, Any]:
     """(mass per length [kg/m], EI [N m^2]) of the contact wire: scalars, or per element
     (n_s - 1,) when the geometry carries a wear profile (mass ~ r, EI ~ r^2)."""
     cw = spec.contact_wire
@@ -202,7 +209,9 @@ def contact_wire_properties(spec: CatenarySpec, geom: CatenaryGeometry | None,
 
 
 def vertical_wire_matrices(spec: CatenarySpec, x: np.ndarray,
-                           geom: CatenaryGeometry | None = None) -> tuple:
+                           geom: CatenaryGeometry | None = None
+                           ) -> tuple[sp.csr_matrix, tuple[sp.csr_matrix, sp.csr_matrix],
+                                      tuple[sp.csr_matrix, sp.csr_matrix]]:
     """(load matrix, (K, M) of the contact wire, (K, M) of the messenger), vertical plane."""
     cw, mw = spec.contact_wire, spec.messenger_wire
     m_c, ei_c = contact_wire_properties(spec, geom)
@@ -212,7 +221,8 @@ def vertical_wire_matrices(spec: CatenarySpec, x: np.ndarray,
                               mw.bending_stiffness_N_m2))
 
 
-def _mass_full(spec, geom, design, arm_support, mc, mm) -> sp.csr_matrix:
+def _mass_full(spec: CatenarySpec, geom: CatenaryGeometry, design: VerticalDesign,
+               arm_support: np.ndarray, mc: sp.csr_matrix, mm: sp.csr_matrix) -> sp.csr_matrix:
     n_s = geom.station_x.size
     lumped_c, lumped_m = statics.contact_point_masses(spec, geom, arm_support,
                                                       design.dropper_length_m)
@@ -223,7 +233,8 @@ def _mass_full(spec, geom, design, arm_support, mc, mm) -> sp.csr_matrix:
     return asm.embed_wire(mc, 0, n_s) + asm.embed_wire(mm, 1, n_s) + lumped
 
 
-def _support_springs(spec, geom, arm_support, plane: str, n_full: int) -> sp.csr_matrix:
+def _support_springs(spec: CatenarySpec, geom: CatenaryGeometry, arm_support: np.ndarray,
+                     plane: str, n_full: int) -> sp.csr_matrix:
     sa, su = spec.steady_arm, spec.supports
     if plane == "vertical":
         k_arm, k_mess = sa.vertical_stiffness_N_per_m, su.messenger_vertical_stiffness_N_per_m
@@ -243,7 +254,9 @@ def _interleave(contact: np.ndarray, messenger: np.ndarray) -> np.ndarray:
     return out
 
 
-def _vertical_stiffness(spec, geom, arm_support, kc, km, k_d) -> sp.csr_matrix:
+def _vertical_stiffness(spec: CatenarySpec, geom: CatenaryGeometry, arm_support: np.ndarray,
+                        kc: sp.csr_matrix, km: sp.csr_matrix, k_d: np.ndarray
+                        ) -> sp.csr_matrix:
     """Vertical stiffness of the whole line in the 4-DOF layout (all DOFs) [N/m]."""
     n_s = geom.station_x.size
     n_full = asm.DOFS_PER_STATION * n_s
@@ -254,7 +267,10 @@ def _vertical_stiffness(spec, geom, arm_support, kc, km, k_d) -> sp.csr_matrix:
             + _support_springs(spec, geom, arm_support, "vertical", n_full))
 
 
-def _vertical_plane(spec, geom, design, arm_support, kc, km, k_d, mass_full, lw, constrained):
+def _vertical_plane(spec: CatenarySpec, geom: CatenaryGeometry, design: VerticalDesign,
+                    arm_support: np.ndarray, kc: sp.csr_matrix, km: sp.csr_matrix,
+                    k_d: np.ndarray, mass_full: sp.csr_matrix, lw: sp.csr_matrix,
+                    constrained: np.ndarray) -> tuple[PlaneModel, float, float]:
     n_s = geom.station_x.size
     n_full = asm.DOFS_PER_STATION * n_s
     k_full = _vertical_stiffness(spec, geom, arm_support, kc, km, k_d)
@@ -265,13 +281,15 @@ def _vertical_plane(spec, geom, design, arm_support, kc, km, k_d, mass_full, lw,
     return plane, residual, error
 
 
-def _vertical_loads(spec, geom, design, arm_support, k_d, mass_full, q, n_full) -> np.ndarray:
+def _vertical_loads(spec: CatenarySpec, geom: CatenaryGeometry, design: VerticalDesign,
+                    arm_support: np.ndarray, k_d: np.ndarray, mass_full: sp.csr_matrix,
+                    q: np.ndarray, n_full: int) -> np.ndarray:
     """Gravity plus the preloads (dropper rest lengths, support springs) [N], (n_full,)."""
     n_s = geom.station_x.size
     ones = np.zeros(n_full)
     ones[asm.full_dof(np.arange(n_s), 0)] = 1.0
     ones[asm.full_dof(np.arange(n_s), 1)] = 1.0
-    f = -statics.GRAVITY * (mass_full @ ones)
+    f: np.ndarray = -statics.GRAVITY * (mass_full @ ones)
     st_d = geom.dropper_station
     pre = k_d * design.dropper_length_m - design.dropper_force_N
     np.add.at(f, asm.full_dof(st_d, 1), pre)
@@ -284,7 +302,8 @@ def _vertical_loads(spec, geom, design, arm_support, k_d, mass_full, q, n_full) 
     return f
 
 
-def _check_statics(plane: PlaneModel, k_full, f, q, geom) -> tuple[float, float]:
+def _check_statics(plane: PlaneModel, k_full: sp.csr_matrix, f: np.ndarray, q: np.ndarray,
+                   geom: CatenaryGeometry) -> tuple[float, float]:
     """Residual of the design state and error of an independent solve of the model."""
     free, fixed = plane.full_of_free, np.nonzero(plane.free_of_full < 0)[0]
     k_full = k_full.tocsr()
@@ -297,7 +316,8 @@ def _check_statics(plane: PlaneModel, k_full, f, q, geom) -> tuple[float, float]
     return float(residual), float(np.max(np.abs(solved[dofs] - q[dofs])))
 
 
-def _lateral_wires_and_droppers(spec, geom, design) -> sp.csr_matrix:
+def _lateral_wires_and_droppers(spec: CatenarySpec, geom: CatenaryGeometry,
+                                design: VerticalDesign) -> sp.csr_matrix:
     x, n_s = geom.station_x, geom.station_x.size
     n_full = asm.DOFS_PER_STATION * n_s
     cw, mw = spec.contact_wire, spec.messenger_wire
@@ -312,7 +332,8 @@ def _lateral_wires_and_droppers(spec, geom, design) -> sp.csr_matrix:
                                    pendulum))
 
 
-def _plane(name, k_full, m_full, design_full, lw, constrained, n_s) -> PlaneModel:
+def _plane(name: str, k_full: sp.csr_matrix, m_full: sp.csr_matrix, design_full: np.ndarray,
+           lw: sp.csr_matrix, constrained: np.ndarray, n_s: int) -> PlaneModel:
     n_full = k_full.shape[0]
     free_of_full, full_of_free = asm.free_map(n_full, constrained)
     k = k_full.tocsr()[full_of_free][:, full_of_free].tocsr()

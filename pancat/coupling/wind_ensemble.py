@@ -27,6 +27,7 @@ passes `MjData.xfrc_applied` rows instead adds the contact wrench after this cal
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -34,6 +35,11 @@ from pancat.coupling.wind_catenary import WIRES, update_steps
 from pancat.coupling.wind_coupling import WindCoupling
 from pancat.kernels import kernel_path
 from pancat.kernels import wind_loads as kern
+
+if TYPE_CHECKING:
+    from pancat.catenary.model import CatenaryModel
+    from pancat.config import Scenario
+    from wind import WindField
 
 
 class EnsembleWind:
@@ -50,8 +56,9 @@ class EnsembleWind:
     """
 
     def __init__(self, couplings: Sequence[WindCoupling | None], n_stations: int,
-                 n_pantographs: int, update_every: int, pantographs=None,
-                 path: str = "auto"):
+                 n_pantographs: int, update_every: int,
+                 pantographs: Sequence[Sequence[Any]] | None = None,
+                 path: str = "auto") -> None:
         self.couplings = list(couplings)
         self.n_members, self.n_pantographs = len(self.couplings), int(n_pantographs)
         self.update_every = int(update_every)
@@ -169,7 +176,7 @@ class EnsembleWind:
             self._seen_out = np.empty(len(rows))
 
     # ---------------------------------------------------------------- per step
-    def on_catenary(self, t_s: float, cat, active: np.ndarray | None = None) -> None:
+    def on_catenary(self, t_s: float, cat: Any, active: np.ndarray | None = None) -> None:
         """Set the wire loads of time t_s [s] on an ensemble integrator (every member).
 
         Recomputed every `update_every` calls (held in between, as a single run);
@@ -211,7 +218,8 @@ class EnsembleWind:
                             self._drag[wire], self._lift[wire], self._hrd[wire], qy, qz)
             cat.set_distributed_loads(wire, qz=qz, qy=qy if lateral else None)
 
-    def _catenary_reference(self, t_s, cat, act, lateral) -> None:
+    def _catenary_reference(self, t_s: float, cat: Any, act: np.ndarray,
+                            lateral: bool) -> None:
         """Reference path: each member's own `NodeWind` and `WireLoads` (NumPy)."""
         for k in np.flatnonzero(act):
             c = self.couplings[k]
@@ -229,7 +237,8 @@ class EnsembleWind:
                     qy[k], qz[k])
             cat.set_distributed_loads(wire, qz=qz, qy=qy if lateral else None)
 
-    def on_pantographs(self, t_s: float, base_x: np.ndarray | None = None, xfrc=None,
+    def on_pantographs(self, t_s: float, base_x: np.ndarray | None = None,
+                       xfrc: np.ndarray | None = None,
                        sync: bool = True) -> None:
         """Write every member's aerodynamic wrenches of time t_s [s].
 
@@ -273,8 +282,10 @@ class EnsembleWind:
         return out
 
 
-def make_ensemble_wind(scenarios: Sequence, model, pantographs_per_member,
-                       fields: Sequence | None = None, path: str = "auto") -> EnsembleWind:
+def make_ensemble_wind(scenarios: Sequence[Scenario], model: CatenaryModel,
+                       pantographs_per_member: Sequence[Sequence[Any]],
+                       fields: Sequence[WindField | None] | None = None,
+                       path: str = "auto") -> EnsembleWind:
     """The `EnsembleWind` of the scenarios' [wind] sections (members without wind: None).
 
     Args:
@@ -309,7 +320,7 @@ def make_ensemble_wind(scenarios: Sequence, model, pantographs_per_member,
                         path=path)
 
 
-def _planes(cat) -> tuple:
+def _planes(cat: Any) -> tuple[str, ...]:
     planes = getattr(cat, "planes", None)
     if planes is None:
         planes = getattr(cat, "distributed", {})
