@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
@@ -25,12 +26,19 @@ from pancat.pantograph import load_pantograph
 from pancat.pantograph.track import Segment, TrackAlignment, cant_angle
 from pancat.results.statistics import window_from_section
 
+if TYPE_CHECKING:
+    from pancat.catenary.model import CatenaryModel
+    from pancat.catenary.overlap import OverlapModel
+    from pancat.config import Scenario
+    from pancat.coupling.contact import ContactLaw
+    from pancat.results.statistics import AnalysisWindow
+
 RECORD_RATE_HZ = 1000.0
 """Minimum recording rate of the time series [Hz]: 50x the 20 Hz band of EN 50317, so the
 filtered maximum and minimum are resolved."""
 
 
-def scenario_planes(scenario) -> str:
+def scenario_planes(scenario: Scenario) -> str:
     """Catenary planes to simulate: "auto" -> "both" if wind loads the catenary laterally."""
     planes = scenario.catenary.planes
     if planes == "auto":
@@ -38,7 +46,7 @@ def scenario_planes(scenario) -> str:
     return planes
 
 
-def build_catenary(scenario, planes: str, ideal: bool = False):
+def build_catenary(scenario: Scenario, planes: str, ideal: bool = False) -> CatenaryModel:
     """The catenary model of the scenario (spans and element size overrides applied), on
     the scenario's track (`track_alignment`) when it has one; with `ideal`, the line as
     designed (no imperfections, no climate)."""
@@ -81,7 +89,8 @@ def pantograph_names(n: int) -> list[str]:
     return ["leading"] + [f"trailing_{k}" for k in range(1, n)]
 
 
-def build_pantographs(scenario, model, law) -> list[CoupledPantograph]:
+def build_pantographs(scenario: Scenario, model: CatenaryModel, law: ContactLaw
+                      ) -> list[CoupledPantograph]:
     """Load each pantograph (timestep = the run's dt) with its offset and base height."""
     out = []
     names = pantograph_names(len(scenario.pantographs))
@@ -99,7 +108,7 @@ def build_pantographs(scenario, model, law) -> list[CoupledPantograph]:
     return out
 
 
-def track_alignment(scenario) -> TrackAlignment | None:
+def track_alignment(scenario: Scenario) -> TrackAlignment | None:
     """The scenario's `[track]` as a `TrackAlignment` (None without a track section)."""
     sec = scenario.track
     if sec is None:
@@ -116,7 +125,7 @@ def track_alignment(scenario) -> TrackAlignment | None:
                           source=scenario.source or "track")
 
 
-def attach_sway(scenario, pans: list[CoupledPantograph]) -> None:
+def attach_sway(scenario: Scenario, pans: list[CoupledPantograph]) -> None:
     """Give every pantograph the scenario's moving train frame, if any: the track's
     (`track_frame`) or the carbody perturbation's (`base_sway`)."""
     section = scenario.base_perturbation
@@ -126,6 +135,7 @@ def attach_sway(scenario, pans: list[CoupledPantograph]) -> None:
             raise InputError(scenario.source, "base_perturbation", "a carbody perturbation "
                              "on a [track] is not supported (give one or the other)")
         tr = scenario.track
+        assert tr is not None  # the alignment is built from it
         for cp in pans:
             cp.sway = TrackFrame(cp.panto, alignment, scenario.run.speed_ms,
                                  cp.base_height_m, cp.base_lateral_m,
@@ -144,13 +154,13 @@ def attach_sway(scenario, pans: list[CoupledPantograph]) -> None:
                              f"carbody perturbation: {exc}") from None
 
 
-def n_steps_of(scenario) -> int:
+def n_steps_of(scenario: Scenario) -> int:
     """Steps of the run: distance / speed / dt, rounded [-]."""
     run = scenario.run
     return int(round(run.length_m / run.speed_ms / run.dt_s))
 
 
-def check_run(scenario, model, pans: list[CoupledPantograph]) -> int:
+def check_run(scenario: Scenario, model: CatenaryModel, pans: list[CoupledPantograph]) -> int:
     """Check speed, line coverage and strip coverage; returns the number of steps."""
     run, src = scenario.run, scenario.source
     if not (math.isfinite(run.speed_kmh) and run.speed_kmh > 0):
@@ -179,11 +189,12 @@ def check_run(scenario, model, pans: list[CoupledPantograph]) -> int:
     if extent is not None:
         from pancat.coupling.overlap_setup import check_overlap_run
 
-        check_overlap_run(scenario, model, pans)
+        check_overlap_run(scenario, cast("OverlapModel", model), pans)  # it has extent_m
     return n_steps_of(scenario)
 
 
-def check_track(scenario, model, pans: list[CoupledPantograph]) -> None:
+def check_track(scenario: Scenario, model: CatenaryModel,
+                pans: list[CoupledPantograph]) -> None:
     """The track covers the run, the run starts on straight level track, and the contact
     wire's stagger at the supports and its chord at mid-span lie within the strip.
 
@@ -210,7 +221,8 @@ def check_track(scenario, model, pans: list[CoupledPantograph]) -> None:
     _check_track_stagger(model, alignment, half, src)
 
 
-def _check_track_stagger(model, alignment, half: float, src) -> None:
+def _check_track_stagger(model: CatenaryModel, alignment: TrackAlignment, half: float,
+                         src: str | None) -> None:
     g = model.geometry
     sx, station = g.support_x, g.station_x
     design = model.lateral_design_full[asm.full_dof(np.arange(station.size), asm.CONTACT)]
@@ -245,7 +257,8 @@ def _check_track_stagger(model, alignment, half: float, src) -> None:
                              f"radius of at least {r_min:.0f} m here")
 
 
-def _check_on_strip(cp: CoupledPantograph, model, x: float, src, k: int) -> None:
+def _check_on_strip(cp: CoupledPantograph, model: CatenaryModel, x: float, src: str | None,
+                    k: int) -> None:
     p, q = cp.panto.contact_segment()
     half = 0.5 * math.dist(p.tolist(), q.tolist())
     y = design_wire_y(model, x)
@@ -254,7 +267,8 @@ def _check_on_strip(cp: CoupledPantograph, model, x: float, src, k: int) -> None
                          f"{y:.3f} m) is off the strip (half-length {half:.3f} m)")
 
 
-def run_window(scenario, model, pans: list[CoupledPantograph]):
+def run_window(scenario: Scenario, model: CatenaryModel,
+               pans: list[CoupledPantograph]) -> AnalysisWindow:
     """The analysis window; must lie inside every pantograph's run [m]."""
     a, run, src = scenario.analysis, scenario.run, scenario.source
     field = ("analysis.window_m" if a.window_m is not None else
