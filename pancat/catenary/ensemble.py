@@ -23,13 +23,14 @@ on the other members: a member equals its single run (`CatenaryIntegrator`) bit 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import cast
+from typing import Any, cast
 
 import numpy as np
 
 from pancat.catenary import assembly as asm
 from pancat.catenary import kernels as kn
 from pancat.catenary.droppers import _MAX_ACTIVE_SET_ITER, SlackDroppers
+from pancat.catenary.equilibrium import StaticState
 from pancat.catenary.loads import WireStencil
 from pancat.catenary.member import MemberView
 from pancat.catenary.model import CatenaryModel, PlaneModel
@@ -48,8 +49,9 @@ class KernelPlane:
         n_members: N.
     """
 
-    def __init__(self, mass_band, stiffness_band, dt, rayleigh, scheme, hht_alpha,
-                 n_members: int):
+    def __init__(self, mass_band: np.ndarray, stiffness_band: np.ndarray, dt: float,
+                 rayleigh: tuple[float, float], scheme: str, hht_alpha: float,
+                 n_members: int) -> None:
         self.stepper = st = PlaneStepper(mass_band, stiffness_band, dt, rayleigh, scheme,
                                          hht_alpha)
         self.n = n = st.n
@@ -102,10 +104,12 @@ class KernelPlane:
 
     def step(self, m: int) -> int:
         """One step of columns 0..m-1; returns how many need the slack LCP."""
-        return kn.fe_step(self.lf, self.lb, self.dinv, self.mb, self.md, self.coef, self.u,
-                          self.v, self.a, self.f, self.fp, self.y, self.w, self.acc,
-                          self.pl_dof, self.pl_val, self.pl_cnt, self.pl_save, m, self.mdof,
-                          self.cdof, self.k_d, self.f0, self.slack, self.q, self.flags)
+        n_lcp: int = kn.fe_step(self.lf, self.lb, self.dinv, self.mb, self.md, self.coef,
+                                self.u, self.v, self.a, self.f, self.fp, self.y, self.w,
+                                self.acc, self.pl_dof, self.pl_val, self.pl_cnt, self.pl_save,
+                                m, self.mdof, self.cdof, self.k_d, self.f0, self.slack, self.q,
+                                self.flags)
+        return n_lcp
 
     def column_arrays(self) -> list[np.ndarray]:
         """Arrays with one column per member (last axis), permuted by `_arrange`."""
@@ -134,10 +138,10 @@ class EnsembleIntegrator:
             line); kernel path only (ValueError on the reference path).
     """
 
-    def __init__(self, model: CatenaryModel, dt: float, statics: Sequence,
+    def __init__(self, model: CatenaryModel, dt: float, statics: Sequence[StaticState | None],
                  scheme: str = "newmark", hht_alpha: float = -0.05,
                  slack_droppers: bool | None = None, flush_interval: int = 100,
-                 path: str = "auto", line_states: Sequence | None = None):
+                 path: str = "auto", line_states: Sequence[Any] | None = None) -> None:
         if not dt > 0.0:
             raise ValueError(f"dt must be > 0, got {dt}")
         statics = list(statics)
@@ -174,12 +178,13 @@ class EnsembleIntegrator:
                                  "kernel path (run them one by one on the reference path)")
             self._members = [ReferenceIntegrator(model, dt, scheme, hht_alpha, s, use,
                                                  flush_interval) for s in statics]
-        self._views: dict[int, object] = {}
+        self._views: dict[int, MemberView] = {}
         arm_station = model.geometry.support_station[model.arm_support]
         self.steady_arm_x = x[arm_station]
 
     # ---------------------------------------------------------------- set-up
-    def _build_kernel(self, statics, scheme, hht_alpha, flush_interval) -> None:
+    def _build_kernel(self, statics: Sequence[StaticState | None], scheme: str,
+                      hht_alpha: float, flush_interval: int) -> None:
         model, N = self.model, self.n_members
         self.kplanes = {}
         for name in self.planes:
@@ -219,7 +224,7 @@ class EnsembleIntegrator:
                     f0[k] += ls.dropper_force_offset_N
         kp.f0_all = f0
 
-    def _init_slack(self, statics) -> None:
+    def _init_slack(self, statics: Sequence[StaticState | None]) -> None:
         kp, model = self.kplanes["vertical"], self.model
         self.slack_droppers = None
         if not self._use_slack:
@@ -255,7 +260,7 @@ class EnsembleIntegrator:
 
     def _init_loads(self) -> None:
         n_s = self.wire_x.size
-        self._dist = {}
+        self._dist: dict[str, list[Any]] = {}  # indptr, indices, data, q, dirty
         self._dist_rows = {}
         for name in self.planes:
             p = self._plane_models[name]
@@ -332,7 +337,8 @@ class EnsembleIntegrator:
         """
         self.set_point_loads(x, fz, fy, "contact")
 
-    def set_point_loads(self, x, fz, fy=None, wire: str = "contact") -> None:
+    def set_point_loads(self, x: np.ndarray, fz: np.ndarray, fy: np.ndarray | None = None,
+                        wire: str = "contact") -> None:
         """As `set_contact_loads` on either wire ("contact" or "messenger")."""
         w = WIRES[wire]
         if fy is not None and "lateral" not in self.planes and np.any(fy):
@@ -359,7 +365,8 @@ class EnsembleIntegrator:
             raise ValueError(f"x = {x[k, p]} m (member {k}, load {p}) is outside the line "
                              f"[{self.wire_x[0]}, {self.wire_x[-1]}] m")
 
-    def _reference_point_loads(self, x, fz, fy, wire) -> None:
+    def _reference_point_loads(self, x: np.ndarray, fz: np.ndarray, fy: np.ndarray | None,
+                               wire: str) -> None:
         for k, mem in enumerate(self._members):
             keep = [p for p in range(len(x[k]))
                     if fz[k][p] != 0.0 or (fy is not None and fy[k][p] != 0.0)]
@@ -391,7 +398,7 @@ class EnsembleIntegrator:
         if "lateral" in self.planes:
             self._set_dist("lateral", WIRES[wire], qy)
 
-    def _set_dist(self, plane: str, wire: int, q) -> None:
+    def _set_dist(self, plane: str, wire: int, q: np.ndarray | None) -> None:
         d = self._dist[plane]
         n_s = self.wire_x.size
         rows = d[3][wire * n_s:(wire + 1) * n_s]
@@ -402,7 +409,7 @@ class EnsembleIntegrator:
         d[4] = True
         self._dirty.add(plane)
 
-    def wire_load_target(self, wire: str) -> tuple:
+    def wire_load_target(self, wire: str) -> tuple[Any, ...]:
         """Where a compiled load kernel reads the wire's velocity and writes its loads
         per length (`pancat.kernels.wind_loads.wire_loads_columns`), kernel path only:
         (v_lat, rows_lat, v_vert, rows_vert, slot, lateral, q_lat, q_vert, base).
@@ -424,7 +431,8 @@ class EnsembleIntegrator:
             self._dist[name][4] = True
             self._dirty.add(name)
 
-    def set_member_distributed_loads(self, k: int, wire: str, qz, qy) -> None:
+    def set_member_distributed_loads(self, k: int, wire: str, qz: np.ndarray | None,
+                                     qy: np.ndarray | None) -> None:
         """Distributed loads of member k only, (n_s,) each or None (see
         `set_distributed_loads`)."""
         if self.path == "reference":
@@ -492,14 +500,14 @@ class EnsembleIntegrator:
         d[4] = False
         self._dirty.discard(name)
 
-    def _advance_time(self, active) -> None:
+    def _advance_time(self, active: np.ndarray | None) -> None:
         self.time_s += self.dt
         if active is None:
             self.member_time_s += self.dt
         else:
             np.add(self.member_time_s, self.dt, out=self.member_time_s, where=active)
 
-    def _arrange(self, active) -> None:
+    def _arrange(self, active: np.ndarray | None) -> None:
         """Put the active members in the first columns (frozen ones after them)."""
         if active is None:
             want = self.n_members
@@ -557,7 +565,8 @@ class EnsembleIntegrator:
                              f"line [{self.wire_x[0]}, {self.wire_x[-1]}] m")
         return out
 
-    def wire_state(self, wire: str, y, z, dy_dt, dz_dt) -> None:
+    def wire_state(self, wire: str, y: np.ndarray, z: np.ndarray, dy_dt: np.ndarray,
+                   dz_dt: np.ndarray) -> None:
         """Absolute y, z [m] and rates [m/s] of a wire's nodes per member, (N, n_s) each."""
         if self.path == "reference":
             for k, mem in enumerate(self._members):
@@ -592,7 +601,7 @@ class EnsembleIntegrator:
         self._dropper_forces(out, self.slot)
         return out
 
-    def _dropper_forces(self, out, slot) -> None:
+    def _dropper_forces(self, out: np.ndarray, slot: np.ndarray) -> None:
         kp, model = self.kplanes["vertical"], self.model
         mdof, cdof = kp.mdof, kp.cdof
         if self.slack_droppers is None:
@@ -603,7 +612,7 @@ class EnsembleIntegrator:
                           kp.f0_all, model.rayleigh[1], slack, self.slack_droppers is not None,
                           out)
 
-    def member(self, k: int):
+    def member(self, k: int) -> MemberView | ReferenceIntegrator:
         """Read-only view of member k with `CatenaryIntegrator`'s readout API."""
         if not 0 <= k < self.n_members:
             raise IndexError(f"member {k} of an ensemble of {self.n_members}")
@@ -614,7 +623,8 @@ class EnsembleIntegrator:
         return self._views[k]
 
 
-def _stack_load_rows(contact, messenger, n_s: int):
+def _stack_load_rows(contact: Any, messenger: Any, n_s: int
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """One CSR (n, 2 n_s) of both wires' load matrices (columns: contact then messenger;
     per row the contact wire's entries first, each wire's in its CSR order)."""
     import scipy.sparse as sp
