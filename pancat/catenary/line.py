@@ -40,8 +40,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import cast
+from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 import scipy.sparse as sp
@@ -66,6 +68,10 @@ from pancat.catenary.profile import (
 )
 from pancat.catenary.spec import CatenarySpec
 from pancat.errors import InputError, ModelError
+
+if TYPE_CHECKING:
+    from pancat.catenary.geometry import CatenaryGeometry
+    from pancat.config import Scenario
 
 WIRES = ("contact", "messenger")
 _ITEMS = ("dropper_length", "dropper_position", "support_height", "steady_arm_height")
@@ -107,7 +113,8 @@ class LineRealisation:
         if self.wear_profile is None:
             return np.full(np.shape(x), self.wear_fraction)
         wear_x = cast(np.ndarray, self.wear_x_m)  # set together with wear_profile
-        return np.interp(x, wear_x, self.wear_profile, left=1.0, right=1.0)
+        r: np.ndarray = np.interp(x, wear_x, self.wear_profile, left=1.0, right=1.0)
+        return r
 
     @property
     def worn(self) -> bool:
@@ -120,7 +127,7 @@ class BuiltLine:
 
     realisation: LineRealisation | None
     climate: ClimateSection | None
-    tension_N: dict = field(default_factory=dict)
+    tension_N: dict[str, float] = field(default_factory=dict)
     rest_length_error_m: np.ndarray | None = None
     wear_flat_m: float = 0.0
     tension_iterations: int = 0
@@ -135,7 +142,8 @@ def standard_truncated_draws(seed: int, stream: int, n: int, bound: float) -> np
     from scipy.stats import truncnorm
 
     rng = np.random.default_rng([seed, stream])
-    return truncnorm.rvs(-bound, bound, size=n, random_state=rng)
+    draws: np.ndarray = truncnorm.rvs(-bound, bound, size=n, random_state=rng)
+    return draws
 
 
 def mean_dropper_spacing(spec: CatenarySpec) -> float:
@@ -216,9 +224,7 @@ def _fraction_check(r: float) -> str | None:
     return None
 
 
-def _resolve(path: str, source: str | None):
-    from pathlib import Path
-
+def _resolve(path: str, source: str | None) -> Path:
     p = Path(path)
     if not p.is_absolute() and source and not p.is_file():
         candidate = Path(source).parent / p
@@ -244,7 +250,7 @@ def wear_flat_height(diameter_m: float, remaining_fraction: float) -> float:
 
 
 def conditions(spec: CatenarySpec, climate: ClimateSection | None, wear_fraction: float,
-               tension_N: dict | None = None) -> CatenarySpec:
+               tension_N: dict[str, float] | None = None) -> CatenarySpec:
     """The catenary under ice, wear and the given wire tensions (see module docstring)."""
     wires = {}
     for w in WIRES:
@@ -329,7 +335,7 @@ def ensemble_member_state(ideal: CatenaryModel, built: CatenaryModel) -> MemberS
     return MemberState(u, f, offset)
 
 
-def scenario_keeps_matrices(scenario) -> bool:
+def scenario_keeps_matrices(scenario: Scenario) -> bool:
     """`keeps_matrices` of a scenario (`pancat.config.Scenario`), for `ensemble_key`.
 
     False: the member's built line has its own mass/stiffness matrices and must form its
@@ -374,7 +380,7 @@ def build_line_model(spec: CatenarySpec, element_size_m: float | None = None,
     tensions = {w: getattr(spec, f"{w}_wire").tension_N for w in WIRES}
     line = BuiltLine(real, climate, dict(tensions))
 
-    def build(t: dict) -> CatenaryModel:
+    def build(t: dict[str, float]) -> CatenaryModel:
         cur = conditions(spec, climate, wear, t)
         geom = build_geometry(cur, h, shift)
         if real is not None and real.wear_profile is not None:
@@ -386,7 +392,9 @@ def build_line_model(spec: CatenarySpec, element_size_m: float | None = None,
 
     fixed = _fixed_wires(spec) if climate_changes_line(spec, climate) or worn else []
     if fixed:
-        model = _fixed_tensions(spec, climate, ref, tensions, fixed, build, line)
+        # fixed wires only where the line changes (climate, wear): ref is built then
+        model = _fixed_tensions(spec, climate, cast(CatenaryModel, ref), tensions, fixed, build,
+                                line)
     else:
         model = build(tensions)
     line.tension_N = {w: getattr(model.spec, f"{w}_wire").tension_N for w in WIRES}
@@ -398,7 +406,8 @@ def build_line_model(spec: CatenarySpec, element_size_m: float | None = None,
     return model
 
 
-def _check_fixed(spec, climate, source) -> None:
+def _check_fixed(spec: CatenarySpec, climate: ClimateSection | None,
+                 source: str | None) -> None:
     if climate is None or not climate_changes_line(spec, climate):
         return
     for w in _fixed_wires(spec):
@@ -413,7 +422,7 @@ WEAR_GRID_M = 0.05
 
 
 def _surface_offset(real: LineRealisation | None, flat_m: float, length_m: float,
-                    diameter_m: float):
+                    diameter_m: float) -> ContactSurfaceOffset | None:
     short = None if real is None or real.profile_short_m is None else real.profile_short_m
     along = real is not None and real.wear_profile is not None
     if short is None and flat_m == 0.0 and not along:
@@ -443,7 +452,10 @@ def wire_length(model: CatenaryModel, wire: str) -> float:
     return float(x[-1] - x[0] + 0.5 * q @ (g @ q))
 
 
-def _fixed_tensions(spec, climate, ref, tensions, fixed, build, line) -> CatenaryModel:
+def _fixed_tensions(spec: CatenarySpec, climate: ClimateSection | None, ref: CatenaryModel,
+                    tensions: dict[str, float], fixed: Sequence[str],
+                    build: Callable[[dict[str, float]], CatenaryModel],
+                    line: BuiltLine) -> CatenaryModel:
     """Tensions of the fixed wires from their length compatibility (secant per wire)."""
     dtheta = 0.0 if climate is None else climate.delta_temperature_K
     s0 = {}
@@ -451,8 +463,8 @@ def _fixed_tensions(spec, climate, ref, tensions, fixed, build, line) -> Catenar
         wire = getattr(spec, f"{w}_wire")
         s0[w] = wire_length(ref, w) / (1.0 + wire.tension_N / wire.axial_rigidity_N)
 
-    def mismatch(model) -> dict:
-        out = {}
+    def mismatch(model: CatenaryModel) -> dict[str, float]:
+        out: dict[str, float] = {}
         for w in fixed:
             wire = getattr(spec, f"{w}_wire")
             t = getattr(model.spec, f"{w}_wire").tension_N
@@ -484,13 +496,22 @@ def _fixed_tensions(spec, climate, ref, tensions, fixed, build, line) -> Catenar
                      f"{_TENSION_ITER} iterations")
 
 
-def _adjuster(spec, real, ref_rest, profile_only: bool, record: BuiltLine | None = None):
+def _adjuster(spec: CatenarySpec, real: LineRealisation | None, ref_rest: np.ndarray | None,
+              profile_only: bool, record: BuiltLine | None = None
+              ) -> Callable[..., statics.VerticalDesign]:
     """The `build_model_from` adjustment that solves the built state (module docstring)."""
 
-    def adjust(geom, design, k_full, k_d, arm_support, constrained):
+    def adjust(geom: CatenaryGeometry, design: statics.VerticalDesign, k_full: sp.spmatrix,
+               k_d: np.ndarray, arm_support: np.ndarray, constrained: np.ndarray
+               ) -> statics.VerticalDesign:
         target = design
         if real is not None and real.profile_long_m is not None:
-            zl = lambda x: np.interp(x, real.profile_x_m, real.profile_long_m)  # noqa: E731
+            px, pl = cast(np.ndarray, real.profile_x_m), real.profile_long_m  # set together
+
+            def zl(x: np.ndarray) -> np.ndarray:
+                z: np.ndarray = np.interp(x, px, pl)
+                return z
+
             geom_t = dataclasses.replace(
                 geom, contact_dropper_z=geom.contact_dropper_z + zl(geom.dropper_x),
                 contact_support_z=geom.contact_support_z + zl(geom.support_x))
@@ -513,7 +534,8 @@ def _adjuster(spec, real, ref_rest, profile_only: bool, record: BuiltLine | None
     return adjust
 
 
-def solve_built(spec, geom, target: statics.VerticalDesign, k_full: sp.spmatrix,
+def solve_built(spec: CatenarySpec, geom: CatenaryGeometry, target: statics.VerticalDesign,
+                k_full: sp.spmatrix,
                 k_d: np.ndarray, arm_support: np.ndarray, constrained: np.ndarray,
                 delta: np.ndarray, e_sup: np.ndarray, e_arm: np.ndarray
                 ) -> statics.VerticalDesign:
@@ -569,7 +591,8 @@ def solve_built(spec, geom, target: statics.VerticalDesign, k_full: sp.spmatrix,
     return statics.VerticalDesign(q_c, q_m, force, length, rc, rm, target.iterations)
 
 
-def _check_built(geom, force, length, zc, zm) -> None:
+def _check_built(geom: CatenaryGeometry, force: np.ndarray, length: np.ndarray,
+                 zc: np.ndarray, zm: np.ndarray) -> None:
     for j in np.nonzero(length <= 0.0)[0]:
         raise ModelError(f"built line: no static solution: the dropper at x = "
                          f"{geom.dropper_x[j]:.2f} m has non-positive length "
