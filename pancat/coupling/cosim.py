@@ -53,7 +53,9 @@ from pancat.recorders.base import Recorder, RunEnd, RunMeta
 if TYPE_CHECKING:
     from pancat.catenary.equilibrium import StaticState
     from pancat.catenary.profile import ContactSurfaceOffset
+    from pancat.coupling.base_sway import BaseSway
     from pancat.coupling.contact import ContactLaw
+    from pancat.coupling.track_frame import TrackFrame
     from pancat.pantograph import Pantograph
 
 __all__ = ["DEFAULT_MAX_FORCE_N", "STATE_CHECK_INTERVAL", "CoSimulation", "CoupledPantograph",
@@ -85,7 +87,7 @@ class CoupledPantograph:
     base_lateral_m: float = 0.0
     static_force_N: float = math.nan
     x_m: float = math.nan
-    sway: object | None = None
+    sway: BaseSway | TrackFrame | None = None
 
 
 @dataclass

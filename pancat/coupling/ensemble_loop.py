@@ -47,8 +47,10 @@ from pancat.results.summary import STATUS_DEWIREMENT, STATUS_INTERRUPTED, STATUS
 
 if TYPE_CHECKING:  # cosim imports this module
     from pancat.catenary.equilibrium import StaticState
+    from pancat.catenary.model import CatenaryModel
     from pancat.catenary.profile import ContactSurfaceOffset
-    from pancat.coupling.cosim import LoopHooks
+    from pancat.coupling.cosim import CoupledPantograph, LoopHooks
+    from pancat.recorders.base import Recorder
 
 DEFAULT_MAX_FORCE_N = 5000.0
 """Contact force taken as unphysical [N]: 40x the EN 50318 static force (120 N) and 14x
@@ -95,7 +97,7 @@ class LoopOutcome:
     simulated_time_s: float
     wall_time_s: float
     error: SimulationDiverged | None = None
-    extra: dict = field(default_factory=dict)
+    extra: dict[str, Any] = field(default_factory=dict)
 
 
 class PantographContact:
@@ -113,7 +115,8 @@ class PantographContact:
         frame: the frame's row (a view), shape (N_FRAME,).
     """
 
-    def __init__(self, cp, speed_m_per_s: float, start_x_m: float, frame: np.ndarray):
+    def __init__(self, cp: CoupledPantograph, speed_m_per_s: float, start_x_m: float,
+                 frame: np.ndarray) -> None:
         self.cp, self.panto, self.frame = cp, cp.panto, frame
         self.speed, self.start_x = float(speed_m_per_s), float(start_x_m)
         self.moving = cp.sway is not None
@@ -137,14 +140,16 @@ class PantographContact:
 
     def update_frame(self, t: float, x_base: float) -> None:
         """Pose of a moving train frame at t [s] (its inertial loads written too)."""
-        m, fr = self.cp.sway.apply(t, x_base), self.frame
+        sway = self.cp.sway
+        assert sway is not None  # called only for a moving frame
+        m, fr = sway.apply(t, x_base), self.frame
         fr[ck.FR_ROT:ck.FR_ROT + 9] = m.rotation.ravel()
         fr[ck.FR_ORIGIN:ck.FR_ORIGIN + 3] = m.origin
         fr[ck.FR_VEL:ck.FR_VEL + 3] = m.velocity
         fr[ck.FR_OMEGA:ck.FR_OMEGA + 3] = m.omega
 
 
-def law_parameters(law) -> tuple[float, float, float, float]:
+def law_parameters(law: object) -> tuple[float, float, float, float]:
     """(law id, stiffness, damping, exponent) of a contact law for the kernel."""
     if isinstance(law, LinearPenalty):
         return ck.LAW_LINEAR, law.stiffness_N_per_m, law.damping_Ns_per_m, 1.0
@@ -154,7 +159,8 @@ def law_parameters(law) -> tuple[float, float, float, float]:
     raise TypeError(f"the loop has no compiled form of the contact law {law!r}")
 
 
-def static_wire_nodes(model, static) -> tuple[np.ndarray, np.ndarray]:
+def static_wire_nodes(model: CatenaryModel, static: StaticState | None
+                      ) -> tuple[np.ndarray, np.ndarray]:
     """Static contact-wire height [m] and slope [-] at the stations, (n_s,) each.
 
     From the design state plus the static displacement (`StaticState` or None).
@@ -186,7 +192,7 @@ class Member:
             (1, m)), or None.
     """
 
-    pantographs: list
+    pantographs: list[CoupledPantograph]
     law: object
     speed_m_per_s: float
     start_x_m: float
@@ -213,7 +219,7 @@ class DivergenceMonitor:
         self._seen = [[self._counts(cp.panto.data) for cp in m.pantographs]
                       for m in loop.members]
 
-    def _counts(self, data) -> tuple[int, ...]:
+    def _counts(self, data: mujoco.MjData) -> tuple[int, ...]:
         return tuple(int(data.warning[i].number) for i in self._warnings.values())
 
     def contact_stop(self, k: int) -> SimulationDiverged | None:
@@ -276,7 +282,8 @@ class DivergenceMonitor:
             return None
         return self._check_nodes(k, cat, x0, bound)
 
-    def _check_nodes(self, k, cat, x0, bound) -> SimulationDiverged | None:
+    def _check_nodes(self, k: int, cat: Any, x0: float, bound: float
+                     ) -> SimulationDiverged | None:
         """As `check_catenary` from node positions (a catenary without `steppers`)."""
         n = cat.wire_x.size
         y, z, vy, vz = (np.empty(n) for _ in range(4))
@@ -308,8 +315,8 @@ class EnsembleLoop:
             None (members' own `hooks`, if any).
     """
 
-    def __init__(self, catenary, members: Sequence[Member], record_interval: int = 1,
-                 path: str = "auto", wind=None):
+    def __init__(self, catenary: Any, members: Sequence[Member], record_interval: int = 1,
+                 path: str = "auto", wind: Any = None) -> None:
         self.catenary, self.members = catenary, list(members)
         n = len(self.members)
         if n != catenary.n_members:
@@ -343,13 +350,14 @@ class EnsembleLoop:
         self._bind_args()
 
     # ------------------------------------------------------------------ set-up
-    def _first_call(self, name: str):
+    def _first_call(self, name: str) -> Callable[..., Any]:
         """The kernel `name`: compiled on its first call, or its Python function."""
         kernel = getattr(ck, name)
         if self.contact_path == "reference":
-            return getattr(kernel, "py_func", kernel)
+            py: Callable[..., Any] = getattr(kernel, "py_func", kernel)
+            return py
 
-        def first(*args):
+        def first(*args: Any) -> None:
             fn, _ = ck.compiled_or_python(kernel, *args)
             if fn is not kernel:
                 self.contact_path = "reference"
@@ -433,7 +441,7 @@ class EnsembleLoop:
         hi = max(float(z.max()), float(dz.max()) if dz.size else -math.inf)
         return lo - enc, hi + enc, float(enc)
 
-    def _offsets(self, model) -> None:
+    def _offsets(self, model: CatenaryModel) -> None:
         """Each member's contact-surface offset grid (ENSEMBLE_API section 3) or zeros."""
         offs = [m.surface_offset for m in self.members]
         self.has_offset = any(o is not None for o in offs)
@@ -507,7 +515,7 @@ class EnsembleLoop:
         return self.store
 
     # ------------------------------------------------------------------ stepping
-    def step(self, recorders: Sequence[Sequence] | None = None) -> None:
+    def step(self, recorders: Sequence[Sequence[Recorder]] | None = None) -> None:
         """Advance every active member by one step dt (see module docstring).
 
         Args:
@@ -587,7 +595,9 @@ class EnsembleLoop:
             for p, cp in enumerate(self.members[kk].pantographs):
                 cp.x_m = float(self.base_x[kk * n_p + p])
 
-    def _record(self, i: int, t: float, i_rec: int, recorders, skip: set[int] | tuple[()]) -> None:
+    def _record(self, i: int, t: float, i_rec: int,
+                recorders: Sequence[Sequence[Recorder]] | None,
+                skip: set[int] | tuple[()]) -> None:
         """Wind and supports of the recorded step, and the extra recorders that are due."""
         due = []
         if recorders:
@@ -616,7 +626,7 @@ class EnsembleLoop:
         for k, r in due:
             r.on_step(i, t, self.states[k])
 
-    def _hook_view(self, k: int):
+    def _hook_view(self, k: int) -> Any:
         """What member k's wind hooks see as "the catenary" (loads of member k only)."""
         view = self._hook_views[k]
         if view is None:
@@ -704,7 +714,7 @@ class EnsembleLoop:
             self._stop(int(k), None, STATUS_INTERRUPTED)
 
     # ------------------------------------------------------------------ running
-    def run(self, recorders: Sequence[Sequence] | None = None,
+    def run(self, recorders: Sequence[Sequence[Recorder]] | None = None,
             progress: Callable[[float, float], None] | None = None,
             progress_every: int | None = None) -> list[LoopOutcome]:
         """Step until every member has stopped (complete, dewired, diverged, interrupted).
@@ -736,7 +746,7 @@ class EnsembleLoop:
         return list(cast(list[LoopOutcome], self.outcomes))  # every member has stopped
 
 
-def _member_loads(cat, k: int):
+def _member_loads(cat: Any, k: int) -> Any:
     """Member k as one integrator for per-member wind hooks (loads of member k only)."""
     integrator = getattr(cat, "members", None)
     if integrator is not None:  # the reference ensemble: the member's own integrator
@@ -751,9 +761,9 @@ class _MemberLoadView:
     `set_distributed_loads` keeps an (N, n_s) buffer per wire and sets every member's row.
     """
 
-    _buffers: dict
+    _buffers: dict[str, tuple[np.ndarray, np.ndarray]]
 
-    def __init__(self, cat, k: int):
+    def __init__(self, cat: Any, k: int) -> None:
         self._cat, self._k, self._view = cat, k, cat.member(k)
         self.distributed = {p: None for p in cat.planes}
         if not hasattr(cat, "_pancat_hook_loads"):
@@ -762,7 +772,8 @@ class _MemberLoadView:
                                       for w in ("contact", "messenger")}
         self._buffers = cat._pancat_hook_loads
 
-    def set_distributed_loads(self, wire: str, qz=None, qy=None) -> None:
+    def set_distributed_loads(self, wire: str, qz: np.ndarray | None = None,
+                              qy: np.ndarray | None = None) -> None:
         member_set = getattr(self._cat, "set_member_distributed_loads", None)
         if member_set is not None:
             member_set(self._k, wire, qz, qy)
@@ -772,7 +783,7 @@ class _MemberLoadView:
         by[self._k] = 0.0 if qy is None else qy
         self._cat.set_distributed_loads(wire, bz, by if "lateral" in self._cat.planes else None)
 
-    def __getattr__(self, name):
+    def __getattr__(self, name: str) -> Any:
         return getattr(self._view, name)
 
 
@@ -780,9 +791,9 @@ _NO_REC = np.zeros((len(CHANNELS_CURRENT), 1, 1))
 _NO_COUNTS = np.zeros(1, np.int64)
 
 
-def _rec(store):
+def _rec(store: SeriesStore | None) -> np.ndarray:
     return _NO_REC if store is None else store.rec
 
 
-def _counts(store):
+def _counts(store: SeriesStore | None) -> np.ndarray:
     return _NO_COUNTS if store is None else store.counts
