@@ -29,7 +29,7 @@ the model's reference height (`Pantograph.working_height_m` after `load_pantogra
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, cast
+from typing import TYPE_CHECKING, Any, cast
 
 import mujoco
 import numpy as np
@@ -41,6 +41,11 @@ from pancat.coupling.contact_geometry import strip_contact_point
 from pancat.coupling.cosim import CoupledPantograph
 from pancat.errors import InputError
 from pancat.log import get_logger
+
+if TYPE_CHECKING:
+    from pancat.catenary.model import CatenaryModel
+    from pancat.coupling.contact import ContactLaw
+    from pancat.pantograph import Pantograph
 
 RAISING_GAP_M = 0.05
 """Gap below the static wire at which a raising transient starts [m] (chosen: a few
@@ -60,7 +65,7 @@ _EQUILIBRIUM_ITERS = 20  # fixed point converges by |dF/dh| x wire compliance ~ 
 _MAX_PENETRATION_M = 1.0
 
 
-def static_penetration(law, force_N: float) -> float:
+def static_penetration(law: ContactLaw, force_N: float) -> float:
     """Penetration [m] at which `law` gives `force_N` [N] at zero rate (bisection)."""
     lo, hi = 0.0, _MAX_PENETRATION_M
     if law.force(hi, 0.0) < force_N:
@@ -74,14 +79,15 @@ def static_penetration(law, force_N: float) -> float:
     return 0.5 * (lo + hi)
 
 
-def strip_centre(panto) -> tuple[float, float, float]:
+def strip_centre(panto: Pantograph) -> tuple[float, float, float]:
     """Midpoint of the strip's P-Q in the train frame [m] at the current state."""
     p, q = panto.contact_segment()
     x, y, z = (0.5 * (float(a) + float(b)) for a, b in zip(p, q, strict=True))
     return x, y, z
 
 
-def default_base_height(panto, model, x_m: float, law, static_force_N: float) -> float:
+def default_base_height(panto: Pantograph, model: CatenaryModel, x_m: float, law: ContactLaw,
+                        static_force_N: float) -> float:
     """Base height [m] putting the strip at its reference height at the design wire height.
 
     Args:
@@ -90,7 +96,8 @@ def default_base_height(panto, model, x_m: float, law, static_force_N: float) ->
         static_force_N: static contact force [N].
     """
     z_design = float(model.geometry.contact_design_z(np.array([x_m]))[0])
-    return z_design + static_penetration(law, static_force_N) - panto.working_height_m
+    base: float = z_design + static_penetration(law, static_force_N) - panto.working_height_m
+    return base
 
 
 _log = get_logger(__name__)
@@ -119,7 +126,7 @@ class StaticStart:
     nominal_height_m: list[float]
 
 
-def static_slope(panto) -> float:
+def static_slope(panto: Pantograph) -> float:
     """dF/dh of the assembled pantograph's static contact force [N/m] (negative).
 
     From its linearisation about the static state (`pancat.pantograph.dynamics`): the
@@ -132,7 +139,8 @@ def static_slope(panto) -> float:
     return -1.0 / h0
 
 
-def settle_in_contact(panto, law, wire_y_m: float, wire_z_m: float, force_N: float,
+def settle_in_contact(panto: Pantograph, law: ContactLaw, wire_y_m: float, wire_z_m: float,
+                      force_N: float,
                       uplift_N: float = 0.0, duration_s: float = SETTLE_DURATION_S) -> bool:
     """Let the assembled pantograph settle against a fixed, level wire, at rest at the end.
 
@@ -167,7 +175,7 @@ def settle_in_contact(panto, law, wire_y_m: float, wire_z_m: float, force_N: flo
         panto.apply_contact_force(-force * nx, -force * ny, -force * nz, *c.point)
         panto.step2()
     settled = law.force(c.penetration_m, 0.0)
-    kept = abs(settled - force_N) <= SETTLE_TOLERANCE * force_N
+    kept: bool = abs(settled - force_N) <= SETTLE_TOLERANCE * force_N
     if not kept:
         _log.warning("static start: the settling in contact was discarded (settled force "
                      "%.1f N, expected %.1f N, beyond %.0f %%): the run starts from the "
@@ -190,9 +198,10 @@ def _assemble(cp: CoupledPantograph, height: float, force: float, k: int, x: flo
                          f"x = {x:.2f} m: {exc.reason}") from None
 
 
-def static_start(model, pantographs: list[CoupledPantograph], law, start_x_m: float,
-                 wire_loads: dict | None = None, raising: bool = False,
-                 source: str | None = None, uplift_N: list | None = None) -> StaticStart:
+def static_start(model: CatenaryModel, pantographs: list[CoupledPantograph], law: ContactLaw,
+                 start_x_m: float, wire_loads: dict[str, Any] | None = None,
+                 raising: bool = False, source: str | None = None,
+                 uplift_N: list[float] | None = None) -> StaticStart:
     """Static catenary state and pantographs assembled in contact (see module docstring).
 
     Args:
@@ -248,15 +257,17 @@ def static_wire_y(solver: StaticSolver, state: StaticState, x: float) -> float:
     return design_wire_y(solver.model, x)
 
 
-def design_wire_y(model, x: float) -> float:
+def design_wire_y(model: CatenaryModel, x: float) -> float:
     """Lateral position of the contact wire [m] at x [m] in the design state (stagger)."""
     design = model.lateral_design_full
     return WireStencil(model.geometry.station_x, np.full(design.size, -1), design,
                        CONTACT).evaluate(x, None, None)[0]
 
 
-def _equilibrium(solver, law, pantographs, xs, extra, nominal, slopes, raising,
-                 wire_loads):
+def _equilibrium(solver: StaticSolver, law: ContactLaw, pantographs: list[CoupledPantograph],
+                 xs: list[float], extra: list[float], nominal: list[float],
+                 slopes: list[float], raising: bool, wire_loads: dict[str, Any] | None
+                 ) -> tuple[StaticState, list[float], list[float], list[float]]:
     """Fixed point of wire height and pantograph force F = F0 + dF/dh (h - h_nominal).
 
     Returns (static state, wire heights [m], strip heights above the base [m], forces [N]).
