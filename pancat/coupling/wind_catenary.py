@@ -30,12 +30,21 @@ start that removes the initial jump of the quasi-static part.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from pancat.kernels import kernel_path
 from pancat.kernels import wind_loads as kern
 from wind import NodeWind, WindField, WireLoads
+
+if TYPE_CHECKING:
+    from pancat.catenary.model import CatenaryModel
+    from pancat.catenary.spec import Wire
+    from wind import WindParams
+
+WireLoadPair = tuple[np.ndarray, np.ndarray]
+"""(q_z, q_y) [N/m] of one wire at the stations, (n_s,) each."""
 
 WIRES = ("contact", "messenger")
 UPDATE_INTERVAL_S = 2e-3
@@ -67,8 +76,9 @@ class CatenaryWind:
             `wind.WireLoads` (NumPy). `path` says what runs.
     """
 
-    def __init__(self, field: WindField, model, lift_coefficient: float = 0.0,
-                 wire_velocity: bool = True, update_every: int = 1, path: str = "auto"):
+    def __init__(self, field: WindField, model: CatenaryModel, lift_coefficient: float = 0.0,
+                 wire_velocity: bool = True, update_every: int = 1,
+                 path: str = "auto") -> None:
         if update_every < 1:
             raise ValueError(f"update_every must be >= 1, got {update_every}")
         x = model.geometry.station_x
@@ -95,7 +105,7 @@ class CatenaryWind:
             self._k_q = {w: (q[0][None], q[1][None]) for w, q in self._q.items()}
             self._k_vel = (self._vel_y[None], self._vel_z[None])
 
-    def apply(self, cat, t_s: float) -> None:
+    def apply(self, cat: Any, t_s: float) -> None:
         """Set the wind loads of time t_s [s] on `cat` (a `CatenaryIntegrator`).
 
         Through `cat.set_distributed_loads` (a copy into the integrator's buffers; the
@@ -116,7 +126,7 @@ class CatenaryWind:
             self.loads[wire](self._wind_y, self._wind_z, self._vel_y, self._vel_z, qy, qz)
             cat.set_distributed_loads(wire, qz=qz, qy=qy if lateral else None)
 
-    def _apply_kernel(self, cat, t_s: float, lateral: bool) -> None:
+    def _apply_kernel(self, cat: Any, t_s: float, lateral: bool) -> None:
         nw = self.node_wind
         if not -1e-9 <= t_s / nw._dt <= nw._n_t - 1 + 1e-9:
             raise ValueError(f"t = {t_s} s is outside the wind field "
@@ -136,7 +146,8 @@ class CatenaryWind:
             q_y, q_z = self._q[wire]
             cat.set_distributed_loads(wire, qz=q_z, qy=q_y if lateral else None)
 
-    def loads_at(self, t_s: float, wire: str, wire_vy=None, wire_vz=None):
+    def loads_at(self, t_s: float, wire: str, wire_vy: np.ndarray | None = None,
+                 wire_vz: np.ndarray | None = None) -> WireLoadPair:
         """Loads per length [N/m] on one wire at t_s [s]: (q_z, q_y), shape (n_s,) each.
 
         Allocating form for checks and reports; wire velocities [m/s] default to 0.
@@ -150,17 +161,18 @@ class CatenaryWind:
         self.loads[wire](wy, wz, vy, vz, fy, fz)
         return fz, fy
 
-    def initial_wire_loads(self) -> dict:
+    def initial_wire_loads(self) -> dict[str, WireLoadPair]:
         """Loads at t = 0 on still wires, {wire: (q_z, q_y)} [N/m] (a static-state start)."""
         return {w: self.loads_at(0.0, w) for w in WIRES}
 
-    def mean_wire_loads(self) -> dict:
+    def mean_wire_loads(self) -> dict[str, WireLoadPair]:
         """Loads of the steady mean wind on still wires, {wire: (q_z, q_y)} [N/m], (n_s,)."""
         return mean_wire_loads(self.field.params, self.model, self.loads)
 
 
-def mean_wire_loads(params, model, loads: dict | None = None,
-                    lift_coefficient: float = 0.0) -> dict:
+def mean_wire_loads(params: WindParams, model: CatenaryModel,
+                    loads: dict[str, WireLoads] | None = None,
+                    lift_coefficient: float = 0.0) -> dict[str, WireLoadPair]:
     """Steady-wind loads per length on still wires, {wire: (q_z, q_y)} [N/m], (n_s,) each.
 
     Args:
@@ -171,7 +183,7 @@ def mean_wire_loads(params, model, loads: dict | None = None,
     n = model.geometry.station_x.size
     rho = params.air_density_kg_m3
     normal = params.mean_speed_ms * math.sin(params.direction_rad)
-    out = {}
+    out: dict[str, WireLoadPair] = {}
     for wire in WIRES:
         law = (loads or {}).get(wire) or WireLoads(n, _wire(model, wire).drag_coefficient,
                                                    lift_coefficient, _wire(model, wire).diameter_m,
@@ -183,5 +195,5 @@ def mean_wire_loads(params, model, loads: dict | None = None,
     return out
 
 
-def _wire(model, wire: str):
+def _wire(model: CatenaryModel, wire: str) -> Wire:
     return model.spec.contact_wire if wire == "contact" else model.spec.messenger_wire
