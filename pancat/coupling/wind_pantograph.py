@@ -35,7 +35,9 @@ about the body's CoM and a_i, b_i the uplift of a unit force and torque there.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -44,6 +46,13 @@ from pancat.errors import InputError
 from pancat.pantograph.uplift import generalised_uplift
 from wind.errors import WindInputError
 from wind.force_files import TABLE4_FILES, read_force_file, refine
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from pancat.pantograph import Pantograph
+    from wind.cx_coefficients import CXCoefficients
+    from wind.pantograph_aero import PantographAero
 
 
 class PantographWind:
@@ -65,7 +74,9 @@ class PantographWind:
         uplift_N: aerodynamic uplift S of each sample (Eq. 7), shape (n_t,).
     """
 
-    def __init__(self, panto, times_s, names, bodies, forces_N, couples_Nm, aero=None):
+    def __init__(self, panto: Pantograph, times_s: ArrayLike, names: Sequence[str],
+                 bodies: Sequence[str], forces_N: np.ndarray, couples_Nm: np.ndarray,
+                 aero: PantographAero | None = None) -> None:
         t = np.asarray(times_s, dtype=float)
         if t.ndim != 1 or t.size < 2 or np.any(np.diff(t) <= 0):
             raise ValueError("wind tables need >= 2 strictly increasing times")
@@ -94,13 +105,14 @@ class PantographWind:
             self.body_wrench[:, row, :3] += f[:, c]
             self.body_wrench[:, row, 3:] += self.moments_Nm[:, c]
         coms = np.array([self.panto.data.xipos[b] for b in self._ids])
-        a, b = uplift_coefficients(self.panto, self.bodies, coms)
+        a, b_torque = uplift_coefficients(self.panto, self.bodies, coms)
         self.uplift_N = (np.einsum("tci,ci->t", f, a)
-                         + np.einsum("tci,ci->t", self.moments_Nm, b))
+                         + np.einsum("tci,ci->t", self.moments_Nm, b_torque))
 
     # ---------------------------------------------------------------- building
     @classmethod
-    def from_aero(cls, panto, aero, train_speed_ms: float, times_s, wind_velocity_ms):
+    def from_aero(cls, panto: Pantograph, aero: PantographAero, train_speed_ms: float,
+                  times_s: ArrayLike, wind_velocity_ms: ArrayLike) -> PantographWind:
         """Tables from the wind at the pantograph and the component coefficients.
 
         Args:
@@ -124,7 +136,9 @@ class PantographWind:
                    aero)
 
     @classmethod
-    def from_component_series(cls, panto, times_s, names, bodies, forces_N, moments_Nm):
+    def from_component_series(cls, panto: Pantograph, times_s: ArrayLike, names: Sequence[str],
+                              bodies: Sequence[str], forces_N: np.ndarray,
+                              moments_Nm: np.ndarray) -> PantographWind:
         """Tables given directly (force files): forces and moments about each body's CoM.
 
         Args:
@@ -150,11 +164,12 @@ class PantographWind:
         self.panto.ext_wrench[self.body_ids] = buf
         self.panto.sync_wrenches()
 
-    def uplift_at(self, t_s) -> np.ndarray:
+    def uplift_at(self, t_s: float | np.ndarray) -> np.ndarray:
         """Aerodynamic uplift S [N] at times t_s [s] (linear in time), shape like t_s."""
-        return np.interp(t_s, self.times_s, self.uplift_N)
+        s: np.ndarray = np.interp(t_s, self.times_s, self.uplift_N)
+        return s
 
-    def global_loads(self) -> dict:
+    def global_loads(self) -> dict[str, np.ndarray]:
         """Sums over all components per sample: drag (aft +), side and lift [N], (n_t,)."""
         f = self.forces_N.sum(axis=1)
         return {"drag_N": -f[:, 0], "side_N": f[:, 1], "lift_N": f[:, 2]}
@@ -167,7 +182,8 @@ def pantograph_rotation(orientation: str) -> np.ndarray:
     return np.eye(3)
 
 
-def application_points(panto, aero) -> tuple[np.ndarray, np.ndarray]:
+def application_points(panto: Pantograph, aero: PantographAero
+                       ) -> tuple[np.ndarray, np.ndarray]:
     """(application points, their bodies' CoMs) in the train frame [m], each (n_c, 3)."""
     m, d = panto.model, panto.data
     points, coms = [], []
@@ -182,7 +198,8 @@ def application_points(panto, aero) -> tuple[np.ndarray, np.ndarray]:
     return np.array(points), np.array(coms)
 
 
-def uplift_coefficients(panto, bodies, points) -> tuple[np.ndarray, np.ndarray]:
+def uplift_coefficients(panto: Pantograph, bodies: Sequence[str], points: np.ndarray
+                        ) -> tuple[np.ndarray, np.ndarray]:
     """Uplift per unit force and per unit torque of each component, each (n_c, 3) [-, 1/m].
 
     a_i[k] = S of a unit force along axis k at points[i] on bodies[i], b_i[k] = S of a
@@ -197,7 +214,8 @@ def uplift_coefficients(panto, bodies, points) -> tuple[np.ndarray, np.ndarray]:
     return a, b_
 
 
-def from_force_files(panto, directory, time_step_s: float, coefficients,
+def from_force_files(panto: Pantograph, directory: str | Path, time_step_s: float,
+                     coefficients: CXCoefficients,
                      source: str | None = None) -> PantographWind:
     """Tables from a folder of Table 4 force files (`wind.force_files` format).
 
