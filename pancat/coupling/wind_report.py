@@ -17,6 +17,7 @@ estimates scatter (sigma within about 10-20 %); they are what the run will see.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -25,19 +26,27 @@ from wind.pantograph_aero import relative_flow
 from wind.spectra import get_spectrum
 from wind.statistics import field_report, log_bands, root_coherence, welch_psd
 
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from pancat.config import Scenario
+    from pancat.coupling.wind_pantograph import PantographWind
+    from wind import WindField
+
 _SEGMENT_MAX_S = 100.0
 
 
-def _segment(field) -> float:
+def _segment(field: WindField) -> float:
     record = field.t_s[-1] - field.t_s[0]
-    return min(_SEGMENT_MAX_S, max(record / 2.0, 4.0 * field.params.time_step_s))
+    seg: float = min(_SEGMENT_MAX_S, max(record / 2.0, 4.0 * field.params.time_step_s))
+    return seg
 
 
-def psd_curves(field) -> dict:
+def psd_curves(field: WindField) -> dict[str, dict[str, list[float]]]:
     """Pooled Welch PSD and target of u and w: {c: {"f_hz", "estimate", "target"}}."""
     p = field.params
     spectrum = get_spectrum(p.spectrum)
-    out = {}
+    out: dict[str, dict[str, list[float]]] = {}
     for c, sigma, scale in (("u", p.sigma_u, p.scale_u_m), ("w", p.sigma_w, p.scale_w_m)):
         f, est = welch_psd(getattr(field, f"{c}_ms"), p.time_step_s, _segment(field))
         target = np.zeros_like(f) if sigma == 0 else spectrum(f, c, sigma, scale,
@@ -47,7 +56,8 @@ def psd_curves(field) -> dict:
     return out
 
 
-def coherence_at_common_spacing(field, f_lo: float = 0.02, f_hi: float = 5.0) -> dict:
+def coherence_at_common_spacing(field: WindField, f_lo: float = 0.02,
+                                f_hi: float = 5.0) -> dict[str, Any]:
     """Root-coherence of u between sections at the most common spacing vs Davenport."""
     x = field.x_m
     if x.size < 2:
@@ -66,7 +76,8 @@ def coherence_at_common_spacing(field, f_lo: float = 0.02, f_hi: float = 5.0) ->
             "root_coherence": est.tolist(), "davenport": model.tolist()}
 
 
-def pantograph_wind_report(field, times_s, wind_ms, train_speed_ms: float) -> dict:
+def pantograph_wind_report(field: WindField, times_s: ArrayLike, wind_ms: np.ndarray,
+                           train_speed_ms: float) -> dict[str, Any]:
     """The wind met by one pantograph: series and statistics (JSON-ready)."""
     p = field.params
     lateral = wind_ms[:, 1]
@@ -81,10 +92,10 @@ def pantograph_wind_report(field, times_s, wind_ms, train_speed_ms: float) -> di
             "yaw_mean_deg": float(np.degrees(flow[:, 1]).mean())}
 
 
-def aero_loads_report(table) -> dict:
+def aero_loads_report(table: PantographWind) -> dict[str, Any]:
     """Global drag, lift and uplift S of a `PantographWind` (series and statistics)."""
     loads = table.global_loads()
-    out = {"drag_N": loads["drag_N"].tolist(), "lift_N": loads["lift_N"].tolist(),
+    out: dict[str, Any] = {"drag_N": loads["drag_N"].tolist(), "lift_N": loads["lift_N"].tolist(),
            "uplift_N": table.uplift_N.tolist()}
     for key in ("drag_N", "lift_N", "uplift_N"):
         series = np.asarray(out[key])
@@ -93,7 +104,8 @@ def aero_loads_report(table) -> dict:
     return out
 
 
-def scenario_wind_report(field, scenario, seen_ms: list, tables: list) -> dict:
+def scenario_wind_report(field: WindField, scenario: Scenario, seen_ms: list[np.ndarray],
+                         tables: list[PantographWind | None]) -> dict[str, Any]:
     """The whole report (see module docstring).
 
     Args:
@@ -102,7 +114,7 @@ def scenario_wind_report(field, scenario, seen_ms: list, tables: list) -> dict:
         tables: `PantographWind` per pantograph or None (no CX / no aerodynamics).
     """
     p = field.params
-    report = {"parameters": {k: getattr(p, k) for k in (
+    report: dict[str, Any] = {"parameters": {k: getattr(p, k) for k in (
                   "mean_speed_ms", "direction_deg", "turbulence_u", "turbulence_w",
                   "scale_u_m", "scale_w_m", "coherence_decay_u", "coherence_decay_w",
                   "spectrum", "frequency_step_hz", "time_step_s", "air_density_kg_m3",
