@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -40,6 +41,13 @@ from wind.cx_coefficients import load_cx_coefficients
 from wind.errors import WindInputError
 from wind.pantograph_aero import PantographAero
 
+if TYPE_CHECKING:
+    from pancat.catenary.geometry import CatenaryGeometry
+    from pancat.catenary.model import CatenaryModel
+    from pancat.config import Scenario, WindSection
+    from pancat.coupling.cosim import CoupledPantograph
+    from pancat.pantograph import Pantograph
+
 DURATION_MARGIN_S = 1.0  # field longer than the run by this [s] (the loop's last steps)
 _MAPPING = {"speed_ms": "mean_speed_ms", "direction_deg": "direction_deg",
             "turbulence_u": "turbulence_u", "turbulence_w": "turbulence_w",
@@ -47,7 +55,7 @@ _MAPPING = {"speed_ms": "mean_speed_ms", "direction_deg": "direction_deg",
             "seed": "seed"}
 
 
-def wind_params(section, source: str | None = None) -> WindParams:
+def wind_params(section: WindSection, source: str | None = None) -> WindParams:
     """`WindParams` of a scenario's `WindSection` (InputError naming wind.<field>)."""
     values = {dst: getattr(section, src) for src, dst in _MAPPING.items()}
     values["coherence_decay_u"] = values["coherence_decay_w"] = section.coherence_C
@@ -59,29 +67,31 @@ def wind_params(section, source: str | None = None) -> WindParams:
         raise InputError(source, f"wind.{field}", exc.reason) from None
 
 
-def field_sections(geometry, step_m: float | None = None) -> np.ndarray:
+def field_sections(geometry: CatenaryGeometry, step_m: float | None = None) -> np.ndarray:
     """Wind sections along the line [m], shape (n,): droppers and supports, or a step."""
     lo, hi = float(geometry.station_x[0]), float(geometry.station_x[-1])
     if step_m is not None:
         n = int(math.ceil((hi - lo) / step_m - 1e-9)) + 1
-        return np.minimum(lo + step_m * np.arange(n), hi)
+        x_step: np.ndarray = np.minimum(lo + step_m * np.arange(n), hi)
+        return x_step
     x = np.concatenate([geometry.dropper_x, geometry.support_x, [lo, hi]])
     return np.unique(x)
 
 
-def run_duration_s(scenario) -> float:
+def run_duration_s(scenario: Scenario) -> float:
     """Simulated time of the run [s] (distance / speed)."""
-    return scenario.run.length_m / scenario.run.speed_ms
+    t: float = scenario.run.length_m / scenario.run.speed_ms
+    return t
 
 
-def scenario_field(scenario, geometry) -> WindField:
+def scenario_field(scenario: Scenario, geometry: CatenaryGeometry) -> WindField:
     """The run's seeded field over the line of `geometry` (see module docstring)."""
     params = wind_params(scenario.wind, scenario.source)
     x = field_sections(geometry, scenario.wind.section_step_m)
     return generate_field(params, x, run_duration_s(scenario) + DURATION_MARGIN_S)
 
 
-def pantograph_positions(scenario) -> list[float]:
+def pantograph_positions(scenario: Scenario) -> list[float]:
     """Start positions x0 [m] of the pantographs (offsets behind the leading one)."""
     return [scenario.run.start_m - p.offset_m for p in scenario.pantographs]
 
@@ -118,14 +128,15 @@ class WindCoupling:
             [m/s], list of (n_t, 3) (for recordings and reports, whatever is switched on).
     """
 
-    def __init__(self, field: WindField, catenary: CatenaryWind | None, pantographs: list,
-                 seen_ms: list):
+    def __init__(self, field: WindField, catenary: CatenaryWind | None,
+                 pantographs: list[PantographWind | None], seen_ms: list[np.ndarray]) -> None:
         self.field, self.catenary, self.pantographs = field, catenary, list(pantographs)
         self.seen_ms = list(seen_ms)
         self._posed = False
 
     @classmethod
-    def from_scenario(cls, scenario, model, pantographs, field: WindField | None = None,
+    def from_scenario(cls, scenario: Scenario, model: CatenaryModel,
+                      pantographs: list[Pantograph], field: WindField | None = None,
                       update_every: int = 1) -> WindCoupling:
         """Build from the scenario, the built catenary model and the pantographs.
 
@@ -159,7 +170,7 @@ class WindCoupling:
                     tables[i] = PantographWind.from_aero(panto, aero, v, t, seen[i])
         return cls(field, cat, tables, seen)
 
-    def static_wire_loads(self) -> dict | None:
+    def static_wire_loads(self) -> dict[str, Any] | None:
         """Mean wind loads {wire: (q_z, q_y)} [N/m] for the static state, or None."""
         return None if self.catenary is None else self.catenary.mean_wire_loads()
 
@@ -169,12 +180,12 @@ class WindCoupling:
             return None
         return [0.0 if p is None else float(np.mean(p.uplift_N)) for p in self.pantographs]
 
-    def on_catenary(self, t_s: float, cat) -> None:
+    def on_catenary(self, t_s: float, cat: Any) -> None:
         """Hook: the catenary's wind loads at t_s [s]."""
         if self.catenary is not None:  # installed only with wind on the catenary
             self.catenary.apply(cat, t_s)
 
-    def on_pantographs(self, t_s: float, pantographs) -> None:
+    def on_pantographs(self, t_s: float, pantographs: list[CoupledPantograph]) -> None:
         """Hook: every pantograph's wind wrenches at t_s [s] (poses fixed at the 1st call)."""
         if not self._posed:
             for table in self.pantographs:
@@ -202,7 +213,8 @@ class WindCoupling:
                          wind=self)
 
 
-def make_wind_hooks(scenario, model, pantographs,
+def make_wind_hooks(scenario: Scenario, model: CatenaryModel,
+                    pantographs: list[CoupledPantograph],
                     update_every: int | None = None,
                     field: WindField | None = None) -> LoopHooks:
     """The loop hooks of the scenario's wind (`pancat.simulation`'s entry point).
@@ -221,8 +233,8 @@ def make_wind_hooks(scenario, model, pantographs,
     return coupling.hooks()
 
 
-def _folder(scenario) -> Path:
-    folder = Path(scenario.wind.force_files)
+def _folder(scenario: Scenario) -> Path:
+    folder = Path(cast(str, scenario.wind.force_files))  # called only with force files
     if not folder.is_absolute() and scenario.source:
         folder = Path(scenario.source).parent / folder
     if not folder.is_dir():
@@ -230,7 +242,7 @@ def _folder(scenario) -> Path:
     return folder
 
 
-def field_for_scenario(scenario) -> tuple[WindField, dict]:
+def field_for_scenario(scenario: Scenario) -> tuple[WindField, dict[str, Any]]:
     """The scenario's seeded field (the one its run uses) and its statistics report.
 
     The report (`wind_report.scenario_wind_report`, JSON-ready) holds point mean/sigma and
@@ -257,7 +269,7 @@ def field_for_scenario(scenario) -> tuple[WindField, dict]:
     return field, scenario_wind_report(field, scenario, seen, tables)
 
 
-def scenario_geometry(scenario):
+def scenario_geometry(scenario: Scenario) -> CatenaryGeometry:
     """Catenary geometry of a scenario (no FE assembly: sections only need positions)."""
     spec = load_catenary(scenario.catenary.name, n_spans=scenario.catenary.spans)
     h = scenario.catenary.element_size_m or spec.mesh.element_size_m
