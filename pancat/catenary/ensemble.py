@@ -23,15 +23,17 @@ on the other members: a member equals its single run (`CatenaryIntegrator`) bit 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any, cast
 
 import numpy as np
 
 from pancat.catenary import assembly as asm
 from pancat.catenary import kernels as kn
 from pancat.catenary.droppers import _MAX_ACTIVE_SET_ITER, SlackDroppers
+from pancat.catenary.equilibrium import StaticState
 from pancat.catenary.loads import WireStencil
 from pancat.catenary.member import MemberView
-from pancat.catenary.model import CatenaryModel
+from pancat.catenary.model import CatenaryModel, PlaneModel
 from pancat.catenary.reference import MAX_POINT_LOADS, WIRES, ReferenceIntegrator
 from pancat.catenary.stepper import PlaneStepper
 from pancat.errors import ModelError
@@ -47,8 +49,9 @@ class KernelPlane:
         n_members: N.
     """
 
-    def __init__(self, mass_band, stiffness_band, dt, rayleigh, scheme, hht_alpha,
-                 n_members: int):
+    def __init__(self, mass_band: np.ndarray, stiffness_band: np.ndarray, dt: float,
+                 rayleigh: tuple[float, float], scheme: str, hht_alpha: float,
+                 n_members: int) -> None:
         self.stepper = st = PlaneStepper(mass_band, stiffness_band, dt, rayleigh, scheme,
                                          hht_alpha)
         self.n = n = st.n
@@ -101,10 +104,12 @@ class KernelPlane:
 
     def step(self, m: int) -> int:
         """One step of columns 0..m-1; returns how many need the slack LCP."""
-        return kn.fe_step(self.lf, self.lb, self.dinv, self.mb, self.md, self.coef, self.u,
-                          self.v, self.a, self.f, self.fp, self.y, self.w, self.acc,
-                          self.pl_dof, self.pl_val, self.pl_cnt, self.pl_save, m, self.mdof,
-                          self.cdof, self.k_d, self.f0, self.slack, self.q, self.flags)
+        n_lcp: int = kn.fe_step(self.lf, self.lb, self.dinv, self.mb, self.md, self.coef,
+                                self.u, self.v, self.a, self.f, self.fp, self.y, self.w,
+                                self.acc, self.pl_dof, self.pl_val, self.pl_cnt, self.pl_save,
+                                m, self.mdof, self.cdof, self.k_d, self.f0, self.slack, self.q,
+                                self.flags)
+        return n_lcp
 
     def column_arrays(self) -> list[np.ndarray]:
         """Arrays with one column per member (last axis), permuted by `_arrange`."""
@@ -133,10 +138,10 @@ class EnsembleIntegrator:
             line); kernel path only (ValueError on the reference path).
     """
 
-    def __init__(self, model: CatenaryModel, dt: float, statics: Sequence,
+    def __init__(self, model: CatenaryModel, dt: float, statics: Sequence[StaticState | None],
                  scheme: str = "newmark", hht_alpha: float = -0.05,
                  slack_droppers: bool | None = None, flush_interval: int = 100,
-                 path: str = "auto", line_states: Sequence | None = None):
+                 path: str = "auto", line_states: Sequence[Any] | None = None) -> None:
         if not dt > 0.0:
             raise ValueError(f"dt must be > 0, got {dt}")
         statics = list(statics)
@@ -146,7 +151,9 @@ class EnsembleIntegrator:
         self.n_members = N = len(statics)
         names = ["vertical"] + (["lateral"] if model.lateral is not None else [])
         self.planes = tuple(names)
-        self._plane_models = {"vertical": model.vertical, "lateral": model.lateral}
+        # only the names in self.planes are looked up ("lateral" only when it is not None)
+        self._plane_models = cast(dict[str, PlaneModel],
+                                  {"vertical": model.vertical, "lateral": model.lateral})
         x = model.geometry.station_x
         self.wire_x = x
         self._n_d = model.geometry.dropper_x.size
@@ -171,12 +178,13 @@ class EnsembleIntegrator:
                                  "kernel path (run them one by one on the reference path)")
             self._members = [ReferenceIntegrator(model, dt, scheme, hht_alpha, s, use,
                                                  flush_interval) for s in statics]
-        self._views: dict[int, object] = {}
+        self._views: dict[int, MemberView] = {}
         arm_station = model.geometry.support_station[model.arm_support]
         self.steady_arm_x = x[arm_station]
 
     # ---------------------------------------------------------------- set-up
-    def _build_kernel(self, statics, scheme, hht_alpha, flush_interval) -> None:
+    def _build_kernel(self, statics: Sequence[StaticState | None], scheme: str,
+                      hht_alpha: float, flush_interval: int) -> None:
         model, N = self.model, self.n_members
         self.kplanes = {}
         for name in self.planes:
@@ -193,7 +201,8 @@ class EnsembleIntegrator:
         self.slot = np.arange(N)
         self.running = N
         self._kp_list = list(self.kplanes.values())
-        self._active_key, self._all_active = None, True
+        self._active_key: bytes | None = None
+        self._all_active = True
         self.flush_interval = flush_interval  # the kernels flush in every step
         self._init_slack(statics)
         self._init_loads()
@@ -215,7 +224,7 @@ class EnsembleIntegrator:
                     f0[k] += ls.dropper_force_offset_N
         kp.f0_all = f0
 
-    def _init_slack(self, statics) -> None:
+    def _init_slack(self, statics: Sequence[StaticState | None]) -> None:
         kp, model = self.kplanes["vertical"], self.model
         self.slack_droppers = None
         if not self._use_slack:
@@ -251,7 +260,7 @@ class EnsembleIntegrator:
 
     def _init_loads(self) -> None:
         n_s = self.wire_x.size
-        self._dist = {}
+        self._dist: dict[str, list[Any]] = {}  # indptr, indices, data, q, dirty
         self._dist_rows = {}
         for name in self.planes:
             p = self._plane_models[name]
@@ -273,7 +282,7 @@ class EnsembleIntegrator:
     def _init_readout(self) -> None:
         model = self.model
         x = self.wire_x
-        self._read = {}
+        self._read: dict[str, tuple[np.ndarray, np.ndarray, KernelPlane | None]] = {}
         lat = WireStencil(x, np.full(model.lateral_design_full.size, -1),
                           model.lateral_design_full, 0)
         self._lateral_stencil = lat
@@ -328,7 +337,8 @@ class EnsembleIntegrator:
         """
         self.set_point_loads(x, fz, fy, "contact")
 
-    def set_point_loads(self, x, fz, fy=None, wire: str = "contact") -> None:
+    def set_point_loads(self, x: np.ndarray, fz: np.ndarray, fy: np.ndarray | None = None,
+                        wire: str = "contact") -> None:
         """As `set_contact_loads` on either wire ("contact" or "messenger")."""
         w = WIRES[wire]
         if fy is not None and "lateral" not in self.planes and np.any(fy):
@@ -355,7 +365,8 @@ class EnsembleIntegrator:
             raise ValueError(f"x = {x[k, p]} m (member {k}, load {p}) is outside the line "
                              f"[{self.wire_x[0]}, {self.wire_x[-1]}] m")
 
-    def _reference_point_loads(self, x, fz, fy, wire) -> None:
+    def _reference_point_loads(self, x: np.ndarray, fz: np.ndarray, fy: np.ndarray | None,
+                               wire: str) -> None:
         for k, mem in enumerate(self._members):
             keep = [p for p in range(len(x[k]))
                     if fz[k][p] != 0.0 or (fy is not None and fy[k][p] != 0.0)]
@@ -387,7 +398,7 @@ class EnsembleIntegrator:
         if "lateral" in self.planes:
             self._set_dist("lateral", WIRES[wire], qy)
 
-    def _set_dist(self, plane: str, wire: int, q) -> None:
+    def _set_dist(self, plane: str, wire: int, q: np.ndarray | None) -> None:
         d = self._dist[plane]
         n_s = self.wire_x.size
         rows = d[3][wire * n_s:(wire + 1) * n_s]
@@ -398,7 +409,7 @@ class EnsembleIntegrator:
         d[4] = True
         self._dirty.add(plane)
 
-    def wire_load_target(self, wire: str) -> tuple:
+    def wire_load_target(self, wire: str) -> tuple[Any, ...]:
         """Where a compiled load kernel reads the wire's velocity and writes its loads
         per length (`pancat.kernels.wind_loads.wire_loads_columns`), kernel path only:
         (v_lat, rows_lat, v_vert, rows_vert, slot, lateral, q_lat, q_vert, base).
@@ -420,7 +431,8 @@ class EnsembleIntegrator:
             self._dist[name][4] = True
             self._dirty.add(name)
 
-    def set_member_distributed_loads(self, k: int, wire: str, qz, qy) -> None:
+    def set_member_distributed_loads(self, k: int, wire: str, qz: np.ndarray | None,
+                                     qy: np.ndarray | None) -> None:
         """Distributed loads of member k only, (n_s,) each or None (see
         `set_distributed_loads`)."""
         if self.path == "reference":
@@ -488,14 +500,14 @@ class EnsembleIntegrator:
         d[4] = False
         self._dirty.discard(name)
 
-    def _advance_time(self, active) -> None:
+    def _advance_time(self, active: np.ndarray | None) -> None:
         self.time_s += self.dt
         if active is None:
             self.member_time_s += self.dt
         else:
             np.add(self.member_time_s, self.dt, out=self.member_time_s, where=active)
 
-    def _arrange(self, active) -> None:
+    def _arrange(self, active: np.ndarray | None) -> None:
         """Put the active members in the first columns (frozen ones after them)."""
         if active is None:
             want = self.n_members
@@ -521,6 +533,7 @@ class EnsembleIntegrator:
 
     def _slack_lcp(self, kp: KernelPlane, m: int) -> None:
         sl = self.slack_droppers
+        assert sl is not None  # called only with slack droppers on
         lo, hi, off, z = self._win
         done = kn.slack_droppers_step(
             kp.flags, m, kp.q, kp.slack, sl.g, sl.sk, sl._tol, _MAX_ACTIVE_SET_ITER,
@@ -541,8 +554,9 @@ class EnsembleIntegrator:
             return out
         dv, gv, kv = self._read["vertical"]
         dl, gl, kl = self._read["lateral"]
+        assert kv is not None  # the vertical plane always has a kernel plane
         lat = kl is not None
-        ul, vl = (kl.u, kl.v) if lat else (kv.u, kv.v)
+        ul, vl = (kl.u, kl.v) if kl is not None else (kv.u, kv.v)
         bad = kn.contact_readout(self.wire_x, x, self.slot, dv, gv, kv.u, kv.v, lat, dl, gl,
                                  ul, vl, out)
         if bad >= 0:
@@ -551,7 +565,8 @@ class EnsembleIntegrator:
                              f"line [{self.wire_x[0]}, {self.wire_x[-1]}] m")
         return out
 
-    def wire_state(self, wire: str, y, z, dy_dt, dz_dt) -> None:
+    def wire_state(self, wire: str, y: np.ndarray, z: np.ndarray, dy_dt: np.ndarray,
+                   dz_dt: np.ndarray) -> None:
         """Absolute y, z [m] and rates [m/s] of a wire's nodes per member, (N, n_s) each."""
         if self.path == "reference":
             for k, mem in enumerate(self._members):
@@ -586,7 +601,7 @@ class EnsembleIntegrator:
         self._dropper_forces(out, self.slot)
         return out
 
-    def _dropper_forces(self, out, slot) -> None:
+    def _dropper_forces(self, out: np.ndarray, slot: np.ndarray) -> None:
         kp, model = self.kplanes["vertical"], self.model
         mdof, cdof = kp.mdof, kp.cdof
         if self.slack_droppers is None:
@@ -597,7 +612,7 @@ class EnsembleIntegrator:
                           kp.f0_all, model.rayleigh[1], slack, self.slack_droppers is not None,
                           out)
 
-    def member(self, k: int):
+    def member(self, k: int) -> MemberView | ReferenceIntegrator:
         """Read-only view of member k with `CatenaryIntegrator`'s readout API."""
         if not 0 <= k < self.n_members:
             raise IndexError(f"member {k} of an ensemble of {self.n_members}")
@@ -608,7 +623,8 @@ class EnsembleIntegrator:
         return self._views[k]
 
 
-def _stack_load_rows(contact, messenger, n_s: int):
+def _stack_load_rows(contact: Any, messenger: Any, n_s: int
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """One CSR (n, 2 n_s) of both wires' load matrices (columns: contact then messenger;
     per row the contact wire's entries first, each wire's in its CSR order)."""
     import scipy.sparse as sp

@@ -27,6 +27,7 @@ passes `MjData.xfrc_applied` rows instead adds the contact wrench after this cal
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -34,6 +35,11 @@ from pancat.coupling.wind_catenary import WIRES, update_steps
 from pancat.coupling.wind_coupling import WindCoupling
 from pancat.kernels import kernel_path
 from pancat.kernels import wind_loads as kern
+
+if TYPE_CHECKING:
+    from pancat.catenary.model import CatenaryModel
+    from pancat.config import Scenario
+    from wind import WindField
 
 
 class EnsembleWind:
@@ -50,8 +56,9 @@ class EnsembleWind:
     """
 
     def __init__(self, couplings: Sequence[WindCoupling | None], n_stations: int,
-                 n_pantographs: int, update_every: int, pantographs=None,
-                 path: str = "auto"):
+                 n_pantographs: int, update_every: int,
+                 pantographs: Sequence[Sequence[Any]] | None = None,
+                 path: str = "auto") -> None:
         self.couplings = list(couplings)
         self.n_members, self.n_pantographs = len(self.couplings), int(n_pantographs)
         self.update_every = int(update_every)
@@ -94,6 +101,7 @@ class EnsembleWind:
                 weight.append(np.zeros(n_s))
                 hrd.append({w: np.zeros(n_s) for w in WIRES})
                 continue
+            assert c is not None and c.catenary is not None  # on_wires says so
             cw = c.catenary
             nw = cw.node_wind
             lat.append(_pad_columns(nw._lateral, n_sec))
@@ -141,6 +149,7 @@ class EnsembleWind:
             return
         tabs = [tb for _, _, tb in self._tables]
         shapes = {tb.body_wrench.shape[1:] for tb in tabs}
+        self._w_tables: np.ndarray | None
         if len(shapes) == 1:
             self._w_tables, self._w_nt = kern.stack_padded([tb.body_wrench for tb in tabs])
             self._w_times, _ = kern.stack_padded([tb.times_s for tb in tabs])
@@ -167,7 +176,7 @@ class EnsembleWind:
             self._seen_out = np.empty(len(rows))
 
     # ---------------------------------------------------------------- per step
-    def on_catenary(self, t_s: float, cat, active: np.ndarray | None = None) -> None:
+    def on_catenary(self, t_s: float, cat: Any, active: np.ndarray | None = None) -> None:
         """Set the wire loads of time t_s [s] on an ensemble integrator (every member).
 
         Recomputed every `update_every` calls (held in between, as a single run);
@@ -209,21 +218,27 @@ class EnsembleWind:
                             self._drag[wire], self._lift[wire], self._hrd[wire], qy, qz)
             cat.set_distributed_loads(wire, qz=qz, qy=qy if lateral else None)
 
-    def _catenary_reference(self, t_s, cat, act, lateral) -> None:
+    def _catenary_reference(self, t_s: float, cat: Any, act: np.ndarray,
+                            lateral: bool) -> None:
         """Reference path: each member's own `NodeWind` and `WireLoads` (NumPy)."""
         for k in np.flatnonzero(act):
-            self.couplings[k].catenary.node_wind(t_s, self._wind_y[k], self._wind_z[k])
+            c = self.couplings[k]
+            assert c is not None and c.catenary is not None  # act: members with wire wind
+            c.catenary.node_wind(t_s, self._wind_y[k], self._wind_z[k])
         for wire in WIRES:
             if self._wire_velocity:
                 cat.wire_state(wire, self._pos_y, self._pos_z, self._vel_y, self._vel_z)
             qy, qz = self._q[wire]
             for k in np.flatnonzero(act):
-                self.couplings[k].catenary.loads[wire](
+                c = self.couplings[k]
+                assert c is not None and c.catenary is not None  # as above
+                c.catenary.loads[wire](
                     self._wind_y[k], self._wind_z[k], self._vel_y[k], self._vel_z[k],
                     qy[k], qz[k])
             cat.set_distributed_loads(wire, qz=qz, qy=qy if lateral else None)
 
-    def on_pantographs(self, t_s: float, base_x: np.ndarray | None = None, xfrc=None,
+    def on_pantographs(self, t_s: float, base_x: np.ndarray | None = None,
+                       xfrc: np.ndarray | None = None,
                        sync: bool = True) -> None:
         """Write every member's aerodynamic wrenches of time t_s [s].
 
@@ -267,8 +282,10 @@ class EnsembleWind:
         return out
 
 
-def make_ensemble_wind(scenarios: Sequence, model, pantographs_per_member,
-                       fields: Sequence | None = None, path: str = "auto") -> EnsembleWind:
+def make_ensemble_wind(scenarios: Sequence[Scenario], model: CatenaryModel,
+                       pantographs_per_member: Sequence[Sequence[Any]],
+                       fields: Sequence[WindField | None] | None = None,
+                       path: str = "auto") -> EnsembleWind:
     """The `EnsembleWind` of the scenarios' [wind] sections (members without wind: None).
 
     Args:
@@ -289,7 +306,8 @@ def make_ensemble_wind(scenarios: Sequence, model, pantographs_per_member,
     if len(n_p) != 1:
         raise ValueError("ensemble members need the same number of pantographs")
     every = update_steps(next(iter(dts)))
-    couplings, pantos = [], []
+    couplings: list[WindCoupling | None] = []
+    pantos = []
     for scenario, pans, field in zip(scenarios, pantographs_per_member, fields, strict=True):
         pl = [getattr(p, "panto", p) for p in pans]
         pantos.append(pl)
@@ -302,7 +320,7 @@ def make_ensemble_wind(scenarios: Sequence, model, pantographs_per_member,
                         path=path)
 
 
-def _planes(cat) -> tuple:
+def _planes(cat: Any) -> tuple[str, ...]:
     planes = getattr(cat, "planes", None)
     if planes is None:
         planes = getattr(cat, "distributed", {})
