@@ -220,7 +220,7 @@ def ensemble_memory(model, n_members: int) -> dict:
     for kp in ens.kplanes.values():
         state += sum(a.nbytes for a in (kp.u, kp.v, kp.a, kp.f, kp.fp, kp.y, kp.w, kp.acc,
                                         kp.pl_dof, kp.pl_val, kp.pl_save, kp.slack, kp.q))
-        shared += kp.lf.nbytes + kp.lb.nbytes + kp.mb.nbytes + kp.md.nbytes \
+        shared += kp.lf.nbytes + kp.lb.nbytes + kp.md.nbytes \
             + kp.stepper.factor.factor.nbytes + kp.stepper.m_band.nbytes
     state += sum(d[3].nbytes for d in ens._dist.values())
     slack = 0

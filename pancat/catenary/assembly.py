@@ -84,14 +84,11 @@ def wire_load_matrix(station_x: np.ndarray) -> sp.csr_matrix:
     """
     h = np.diff(station_x)
     ne = h.size
-    rows, cols, vals = [], [], []
-    for e in range(ne):
-        le = elements.linear_load_matrix(h[e])
-        for a in range(4):
-            for b in range(2):
-                rows.append(2 * e + a)
-                cols.append(e + b)
-                vals.append(le[a, b])
+    e = np.arange(ne)[:, None, None]
+    a, b = np.arange(4)[None, :, None], np.arange(2)[None, None, :]
+    rows = np.broadcast_to(2 * e + a, (ne, 4, 2)).ravel()  # entries element by element,
+    cols = np.broadcast_to(e + b, (ne, 4, 2)).ravel()      # (a, b) row-major in each
+    vals = elements.linear_load_matrix(h).reshape(4, 2, ne).transpose(2, 0, 1).ravel()
     n_s = station_x.size
     return sp.coo_matrix((vals, (rows, cols)), shape=(2 * n_s, n_s)).tocsr()
 

@@ -45,11 +45,12 @@ def consistent_mass(h: float, mass_per_length: float) -> np.ndarray:
     )
 
 
-def linear_load_matrix(h: float) -> np.ndarray:
+def linear_load_matrix(h: float | np.ndarray) -> np.ndarray:
     """Consistent nodal loads of a load per length varying linearly along the element.
 
     Returns L, shape (4, 2), such that ``L @ [q1, q2]`` are the loads [N, N m] on
-    ``[w1, theta1, w2, theta2]`` of a load q [N/m] equal to q1 at node 1 and q2 at node 2.
+    ``[w1, theta1, w2, theta2]`` of a load q [N/m] equal to q1 at node 1 and q2 at node 2;
+    for element lengths h of shape (n_e,), shape (4, 2, n_e).
     """
     return np.array(
         [[7 * h / 20, 3 * h / 20],

@@ -57,7 +57,6 @@ class KernelPlane:
         self.n = n = st.n
         self.lf, self.lb = kn.scaled_factor_rows(st.factor.factor)
         self.dinv = np.ascontiguousarray(self.lf[:, 0])
-        self.mb = kn.band_rows(st.m_band)
         self.md = np.ascontiguousarray(st.m_band)
         c = np.zeros(kn.N_COEF)
         c[kn.C_W:kn.C_W + 3] = st.c_w3
@@ -68,9 +67,11 @@ class KernelPlane:
         c[kn.C_A0], c[kn.C_AL], c[kn.C_BR] = st.a0, st.al, rayleigh[1]
         self.coef = c
         N = n_members
-        self.u, self.v, self.a = (np.zeros((n + 1, N)) for _ in range(3))
-        self.f, self.fp, self.y, self.w = (np.zeros((n + 1, N)) for _ in range(4))
-        self.acc = np.zeros(N)
+        # member-major (Fortran order): each member's column is contiguous, so the
+        # member-by-member kernel runs at one-member speed at any ensemble size
+        self.u, self.v, self.a = (np.zeros((n + 1, N), order="F") for _ in range(3))
+        self.f, self.fp = (np.zeros((n + 1, N), order="F") for _ in range(2))
+        self.y, self.w = (np.zeros((n + 1, 1)) for _ in range(2))  # work of one column
         self.f_const = np.zeros((0, 0))  # constant nodal load per column, or none
         self.f0_all = np.zeros((N, 0))   # dropper preloads per column (readouts)
         self._point_buffers(N, 4 * MAX_POINT_LOADS)
@@ -104,9 +105,9 @@ class KernelPlane:
 
     def step(self, m: int) -> int:
         """One step of columns 0..m-1; returns how many need the slack LCP."""
-        n_lcp: int = kn.fe_step(self.lf, self.lb, self.dinv, self.mb, self.md, self.coef,
+        n_lcp: int = kn.fe_step(self.lf, self.lb, self.dinv, self.md, self.coef,
                                 self.u, self.v, self.a, self.f, self.fp, self.y, self.w,
-                                self.acc, self.pl_dof, self.pl_val, self.pl_cnt, self.pl_save,
+                                self.pl_dof, self.pl_val, self.pl_cnt, self.pl_save,
                                 m, self.mdof, self.cdof, self.k_d, self.f0, self.slack, self.q,
                                 self.flags)
         return n_lcp
@@ -216,7 +217,7 @@ class EnsembleIntegrator:
         kp, model, N = self.kplanes["vertical"], self.model, self.n_members
         f0 = np.tile(np.asarray(model.design.dropper_force_N, dtype=float), (N, 1))
         if any(ls is not None for ls in self.line_states):
-            kp.f_const = np.zeros((kp.n + 1, N))
+            kp.f_const = np.zeros((kp.n + 1, N), order="F")
             for k, ls in enumerate(self.line_states):
                 if ls is not None:
                     kp.f_const[: kp.n, k] = ls.f
@@ -265,7 +266,7 @@ class EnsembleIntegrator:
         for name in self.planes:
             p = self._plane_models[name]
             indptr, indices, data = _stack_load_rows(p.load_matrix[0], p.load_matrix[1], n_s)
-            q = np.zeros((2 * n_s, self.n_members))
+            q = np.zeros((2 * n_s, self.n_members), order="F")
             self._dist[name] = [indptr, indices, data, q, False]  # last: dirty
             self._dist_rows[name] = kn.padded_rows(indptr, indices, data)
         self._dirty: set[str] = set()  # planes whose distributed loads changed

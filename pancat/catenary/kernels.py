@@ -44,12 +44,6 @@ C_A0 = 11
 C_AL = 12      # HHT alpha (0: Newmark)
 C_BR = 13      # Rayleigh beta [s] (dropper damping force)
 N_COEF = 14
-ROWWISE_MIN_MEMBERS = 12
-"""Running members from which `fe_step` sweeps the rows once for all members (inner loops
-over the members) instead of running the one-member code column by column (strided
-state, contiguous work). Measured per member-step on EN 50318 (4 800 DOF, loaded 2-core
-machine): column by column 223 / 216 / 241 / 313 us at N = 2 / 4 / 8 / 16, row-wise
-391 / 304 / 291 / 280 us (one member alone: 195 us); both give the same bits."""
 
 
 @njit(inline="always")  # no call (and no array refcounting) per row
@@ -143,8 +137,7 @@ def _mass_row(md, w, i, n, kd):
 @njit
 def _mass_product5(md, w, y):
     """y = M w for kd = 5: boundary rows as `_mass_row`; interior rows j = k + 5 with the
-    pairs of diagonal d summed as a tree (short dependent chains; `_forward_row5` sums in
-    the same order).
+    pairs of diagonal d summed as a tree (short dependent chains).
 
     The interior indexes the two base arrays with k + offset, k >= 0 from the loop: LLVM
     proves the indices non-negative (no wrap-around branch), needs two aliasing checks
@@ -263,171 +256,6 @@ def _backward_one(lb, dinv, c, u, v, a, y):
 
 
 @njit
-def _forward_many(lf, mb, c, hht, u, v, a, f, fp, y, w, acc, m):
-    """Forward sweep for columns 0..m-1 (inner loops over members)."""
-    n, kd1 = lf.shape
-    kd = kd1 - 1
-    al = c[C_AL]
-    opal = 1.0 + al
-    for j in range(min(kd, n)):
-        _history_row(j, c, u, v, a, w, m)
-    for i in range(n):
-        j = i + kd
-        if j < n:
-            _history_row(j, c, u, v, a, w, m)
-        if kd == 5 and 5 <= i < n - 5:
-            _forward_row5(i, lf, mb, hht, al, opal, f, fp, y, w, m)
-            continue
-        dlo = min(kd, i)
-        dhi = min(kd, n - 1 - i)
-        m0 = mb[i, 0]
-        for k in range(m):
-            acc[k] = m0 * w[i, k]
-        for d in range(1, dlo + 1):
-            md = mb[i - d, d]
-            for k in range(m):
-                acc[k] = acc[k] + md * w[i - d, k]
-        for d in range(1, dhi + 1):
-            md = mb[i, d]
-            for k in range(m):
-                acc[k] = acc[k] + md * w[i + d, k]
-        l0 = lf[i, 0]
-        if hht:
-            for k in range(m):
-                fn = f[i, k]
-                r = opal * fn
-                r = r - al * fp[i, k]
-                fp[i, k] = fn
-                y[i, k] = (r + acc[k]) * l0
-        else:
-            for k in range(m):
-                y[i, k] = (f[i, k] + acc[k]) * l0
-        for d in range(dlo, 0, -1):
-            ld = lf[i, d]
-            for k in range(m):
-                y[i, k] = y[i, k] - ld * y[i - d, k]
-        for k in range(m):
-            if abs(y[i, k]) < GUARD:
-                y[i, k] = 0.0
-
-
-@njit(inline="always")  # no call (and no array refcounting) per row
-def _forward_row5(i, lf, mb, hht, al, opal, f, fp, y, w, m):
-    """Interior row i of the forward sweep, kd = 5, all members (order of `_mass_product5`)."""
-    m0, m1, m2, m3, m4, m5 = mb[i, 0], mb[i, 1], mb[i, 2], mb[i, 3], mb[i, 4], mb[i, 5]
-    n1, n2, n3, n4, n5 = mb[i - 1, 1], mb[i - 2, 2], mb[i - 3, 3], mb[i - 4, 4], mb[i - 5, 5]
-    l0, l1, l2, l3, l4, l5 = lf[i, 0], lf[i, 1], lf[i, 2], lf[i, 3], lf[i, 4], lf[i, 5]
-    for k in range(m):
-        p1 = n1 * w[i - 1, k] + m1 * w[i + 1, k]
-        p2 = n2 * w[i - 2, k] + m2 * w[i + 2, k]
-        p3 = n3 * w[i - 3, k] + m3 * w[i + 3, k]
-        p4 = n4 * w[i - 4, k] + m4 * w[i + 4, k]
-        p5 = n5 * w[i - 5, k] + m5 * w[i + 5, k]
-        s = ((m0 * w[i, k] + p1) + (p2 + p3)) + (p4 + p5)
-        fn = f[i, k]
-        if hht:
-            r = opal * fn
-            r = r - al * fp[i, k]
-            fp[i, k] = fn
-        else:
-            r = fn
-        t = (r + s) * l0
-        t = t - l5 * y[i - 5, k]
-        t = t - l4 * y[i - 4, k]
-        t = t - l3 * y[i - 3, k]
-        t = t - l2 * y[i - 2, k]
-        t = t - l1 * y[i - 1, k]
-        if abs(t) < GUARD:
-            t = 0.0
-        y[i, k] = t
-
-
-@njit(inline="always")  # no call (and no array refcounting) per row
-def _backward_row5(i, lb, c, u, v, a, y, m):
-    """Interior row i of the backward sweep and update, kd = 5, all members."""
-    a0 = c[C_A0]
-    ca0, ca1, ca2 = c[C_A], c[C_A + 1], c[C_A + 2]
-    cu0, cu1, cun = c[C_U], c[C_U + 1], c[C_U + 2]
-    cvo, cvn = c[C_V], c[C_V + 1]
-    l0, l1, l2, l3, l4, l5 = lb[i, 0], lb[i, 1], lb[i, 2], lb[i, 3], lb[i, 4], lb[i, 5]
-    for k in range(m):
-        t = y[i, k] * l0
-        t = t - l5 * y[i + 5, k]
-        t = t - l4 * y[i + 4, k]
-        t = t - l3 * y[i + 3, k]
-        t = t - l2 * y[i + 2, k]
-        t = t - l1 * y[i + 1, k]
-        if abs(t) < GUARD:
-            t = 0.0
-        y[i, k] = t
-        ui, vi, ai = u[i, k], v[i, k], a[i, k]
-        an = a0 * t
-        an = an + ca0 * ui
-        an = an + ca1 * vi
-        an = an + ca2 * ai
-        ui = ui + cu0 * vi
-        ui = ui + cu1 * ai
-        ui = ui + cun * an
-        vi = vi + cvo * ai
-        vi = vi + cvn * an
-        if abs(ui) < GUARD:  # flush (NaN stays NaN)
-            ui = 0.0
-        if abs(vi) < GUARD:
-            vi = 0.0
-        if abs(an) < GUARD:
-            an = 0.0
-        u[i, k] = ui
-        v[i, k] = vi
-        a[i, k] = an
-
-
-@njit
-def _backward_many(lb, c, u, v, a, y, m):
-    n, kd1 = lb.shape
-    kd = kd1 - 1
-    a0 = c[C_A0]
-    ca0, ca1, ca2 = c[C_A], c[C_A + 1], c[C_A + 2]
-    cu0, cu1, cun = c[C_U], c[C_U + 1], c[C_U + 2]
-    cvo, cvn = c[C_V], c[C_V + 1]
-    for i in range(n - 1, -1, -1):
-        if kd == 5 and 5 <= i < n - 5:
-            _backward_row5(i, lb, c, u, v, a, y, m)
-            continue
-        dhi = min(kd, n - 1 - i)
-        l0 = lb[i, 0]
-        for k in range(m):
-            y[i, k] = y[i, k] * l0
-        for d in range(dhi, 0, -1):
-            ld = lb[i, d]
-            for k in range(m):
-                y[i, k] = y[i, k] - ld * y[i + d, k]
-        for k in range(m):
-            if abs(y[i, k]) < GUARD:
-                y[i, k] = 0.0
-        for k in range(m):
-            t = y[i, k]
-            ui, vi, ai = u[i, k], v[i, k], a[i, k]
-            an = a0 * t
-            an = an + ca0 * ui
-            an = an + ca1 * vi
-            an = an + ca2 * ai
-            ui = ui + cu0 * vi
-            ui = ui + cu1 * ai
-            ui = ui + cun * an
-            vi = vi + cvo * ai
-            vi = vi + cvn * an
-            if abs(ui) < GUARD:  # flush (NaN stays NaN)
-                ui = 0.0
-            if abs(vi) < GUARD:
-                vi = 0.0
-            if abs(an) < GUARD:
-                an = 0.0
-            u[i, k] = ui
-            v[i, k] = vi
-            a[i, k] = an
-
-
-@njit
 def _taut_test(c, u, v, mdof, cdof, k_d, f0, slack, q, flags, m):
     """Taut-model dropper forces F0 + k (e + beta_R de/dt) into q (N, n_d); flags (N,);
     F0 per column, f0 (N, n_d) (a built line's preloads differ by member).
@@ -456,18 +284,19 @@ def _taut_test(c, u, v, mdof, cdof, k_d, f0, slack, q, flags, m):
 
 
 @njit
-def fe_step(lf, lb, dinv, mb, md, c, u, v, a, f, fp, y, w, acc, pl_dof, pl_val, pl_cnt, pl_save,
-            m, mdof, cdof, k_d, f0, slack, q, flags):
+def fe_step(lf, lb, dinv, md, c, u, v, a, f, fp, y, w, pl_dof, pl_val, pl_cnt, pl_save, m,
+            mdof, cdof, k_d, f0, slack, q, flags):
     """One time step of one plane for columns 0..m-1, taut model, then the dropper test.
 
     Args:
         lf, lb: forward and backward substitution rows of the scaled factor, (n, kd+1);
             dinv: their common column 0 (1 / L_ii), contiguous (n,).
-        mb, md: mass matrix, ``mb[i, d] = md[d, i] = M[i + d, i]``, (n, kd+1) and
-            (kd+1, n).
+        md: mass matrix in lower band storage, ``md[d, i] = M[i + d, i]``, (kd+1, n).
         c: coefficients (N_COEF,); u, v, a: state (n+1, N); f: distributed nodal loads
             (n+1, N) (point loads are added and removed in place); fp: HHT load of the
-            previous step (n+1, N); y, w: work (n+1, N); acc: work (N,).
+            previous step (n+1, N); all five member-major (Fortran order, N > 1: each
+            member's column contiguous, so every member runs the one-member code at its
+            speed); y, w: contiguous work of one column, (n+1, 1).
         pl_dof, pl_val, pl_cnt, pl_save: point loads per column (free DOF, value [N]),
             (N, L), (N, L), (N,), work (N, L).
         m: columns to run.
@@ -488,16 +317,13 @@ def fe_step(lf, lb, dinv, mb, md, c, u, v, a, f, fp, y, w, acc, pl_dof, pl_val, 
         _forward_one(lf, md, dinv, c, hht, u1, v1, a1, f.reshape(r), fp.reshape(r), y1,
                      w.reshape(r))
         _backward_one(lb, dinv, c, u1, v1, a1, y1)
-    elif m < ROWWISE_MIN_MEMBERS:  # member by member: the one-member code on columns
+    else:  # member by member: the one-member code on contiguous columns
         r = u.shape[0]
-        y1, w1 = y.reshape(-1)[:r], w.reshape(-1)[:r]  # contiguous work
+        y1, w1 = y.reshape(r), w.reshape(r)
         for k in range(m):
             uk, vk, ak = u[:, k], v[:, k], a[:, k]
             _forward_one(lf, md, dinv, c, hht, uk, vk, ak, f[:, k], fp[:, k], y1, w1)
             _backward_one(lb, dinv, c, uk, vk, ak, y1)
-    else:
-        _forward_many(lf, mb, c, hht, u, v, a, f, fp, y, w, acc, m)
-        _backward_many(lb, c, u, v, a, y, m)
     _restore_point_loads(f, pl_dof, pl_cnt, pl_save, m)
     return _taut_test(c, u, v, mdof, cdof, k_d, f0, slack, q, flags, m)
 
@@ -829,8 +655,3 @@ def scaled_factor_rows(factor: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         lb[: n - d, d] = factor[d, : n - d] / diag[: n - d]
         lf[d:, d] = factor[d, : n - d] / diag[d:]
     return lf, lb
-
-
-def band_rows(ab: np.ndarray) -> np.ndarray:
-    """Lower band storage (kd + 1, n) to rows (n, kd + 1): out[i, d] = A[i + d, i]."""
-    return np.ascontiguousarray(ab.T)

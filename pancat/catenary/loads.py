@@ -54,8 +54,10 @@ class WireStencil:
         e = np.arange(self.n_el)
         full = np.stack([asm.full_dof(e, wire), asm.full_dof(e, wire, True),
                          asm.full_dof(e + 1, wire), asm.full_dof(e + 1, wire, True)], axis=1)
-        self.dofs = [tuple(int(d) for d in row) for row in free_of_full[full]]
-        self.design = [tuple(float(v) for v in row) for row in design_full[full]]
+        # per element: free DOFs and design values of (w1, theta1, w2, theta2), Python
+        # ints and floats (scalar math in `evaluate`)
+        self.dofs: list[list[int]] = free_of_full[full].tolist()
+        self.design: list[list[float]] = np.asarray(design_full[full], dtype=float).tolist()
 
     def locate(self, x: float) -> tuple[int, float, float]:
         """(element, xi in [0, 1], element length [m]) of position x [m]."""
