@@ -218,7 +218,7 @@ def ensemble_memory(model, n_members: int) -> dict:
     ens = EnsembleIntegrator(model, DT, [None] * n_members)
     state = shared = 0
     for kp in ens.kplanes.values():
-        state += sum(a.nbytes for a in (kp.u, kp.v, kp.a, kp.f, kp.fp, kp.y, kp.w, kp.acc,
+        state += sum(a.nbytes for a in (kp.u, kp.v, kp.a, kp.f, kp.fp, kp.y, kp.w,
                                         kp.pl_dof, kp.pl_val, kp.pl_save, kp.slack, kp.q))
         shared += kp.lf.nbytes + kp.lb.nbytes + kp.md.nbytes \
             + kp.stepper.factor.factor.nbytes + kp.stepper.m_band.nbytes

@@ -126,3 +126,33 @@ def test_cx_linkage_starts_at_rest_with_its_nominal_characteristic():
     # settled with its strip rolled under the off-centre wire: within 0.5 N of the force
     # the catenary was loaded with
     assert prep.loop.state.force_raw_N[0] == pytest.approx(start.force_N[0], abs=0.5)
+
+
+def test_a_slide_only_pantograph_is_not_stepped_to_settle(monkeypatch):
+    """The EN 50318 two-mass model (slide joints only) cannot roll under the off-centre
+    wire: its assembly is already at rest in contact, so the start skips the settling. The
+    settling, forced on it, ends where it started (< 1e-12 m in qpos), and the run is the
+    same (Fm and sigma within 1e-9 N); the CX (hinges and balls) is still settled."""
+    import pancat.coupling.start as start
+
+    sc = scenario_with(lambda d: short_run(d, 60.0, (10.0, 55.0)))
+    skipped = prepare_run(sc)
+    assert not start.strip_can_rotate(skipped.loop.pantographs[0].panto)
+    monkeypatch.setattr(start, "strip_can_rotate", lambda panto: True)
+    stepped = prepare_run(sc)
+    monkeypatch.undo()
+    q = [p.loop.pantographs[0].panto.data.qpos for p in (skipped, stepped)]
+    assert np.abs(q[0] - q[1]).max() < 1e-12
+    a = run_scenario(sc).summary
+    monkeypatch.setattr(start, "strip_can_rotate", lambda panto: True)
+    b = run_scenario(sc).summary
+    monkeypatch.undo()
+    for key in ("mean_force_N", "std_force_N"):
+        assert a[key] == pytest.approx(b[key], abs=1e-9)
+
+    def crawl(data):
+        data["run"].update(speed_kmh=0.036, length_m=0.01)
+        data["analysis"]["skip_m"] = 0.0
+
+    cx = prepare_run(scenario_with(crawl, "pombo2009_a"))
+    assert start.strip_can_rotate(cx.loop.pantographs[0].panto)

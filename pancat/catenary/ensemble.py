@@ -3,7 +3,10 @@
 N members share the model, the factor of the effective stiffness (LAPACK ``dpbtrf``, once)
 and the slack-dropper precomputation; each has its own state, loads, slack set and
 readouts. On the kernel path (`pancat.kernels.kernel_path`) the state of a plane is one
-array (n + 1, N) per quantity, members contiguous per DOF, and a step is one compiled call
+array (n + 1, N) per quantity in Fortran order (member-major: each member's column is
+contiguous, so each member runs the one-member code at its speed, from cache, whatever N
+is; members contiguous per DOF ran 1.5-2x slower per member from N = 16 on, once the
+ensemble's rows left the L2 cache), and a step is one compiled call
 per plane (`kernels.fe_step`) plus, only when a member has a slack or compressed dropper,
 one call solving the small complementarity problems (`kernels.slack_droppers_step`). On
 the reference path each member is a `ReferenceIntegrator` (today's LAPACK/BLAS code).

@@ -1,12 +1,12 @@
 """Compiled per-step kernels of the catenary (numba, see `pancat.kernels`).
 
-State layout: one array per plane and quantity, shape (n + 1, N): row i is DOF i, the N
-ensemble members are contiguous in a row so that the inner loops over members vectorise;
-row n is a padding row that stays 0 (a constrained DOF, index -1, is mapped to n). The
-kernels run the first ``m`` columns only (the ensemble keeps its running members there).
+State layout: one array per plane and quantity, shape (n + 1, N): row i is DOF i, column
+k member k, in Fortran order for N > 1 (each member's column contiguous); row n is a
+padding row that stays 0 (a constrained DOF, index -1, is mapped to n). The kernels run
+the first ``m`` columns only (the ensemble keeps its running members there).
 
-`fe_step` is one Newmark / HHT-alpha step of one plane for all members, fused in two
-sweeps over the DOFs (see `stepper` for the scheme and the coefficients):
+`fe_step` is one Newmark / HHT-alpha step of one plane, member after member, fused in two
+sweeps over the member's DOFs (see `stepper` for the scheme and the coefficients):
 
     forward sweep  i = 0 .. n-1:  w_{i+kd} = c . (u, v, a)          (history, one row ahead)
                                   y_i = F_i (+ HHT combination) + (M w)_i
@@ -22,9 +22,9 @@ nothing else to do) ends the kernel. The substitutions and the update flush |x| 
 to 0 in every step (the solve's decaying tail would otherwise run through subnormal floats,
 ~100 cycles each; the reference path flushes the state every ``flush_interval`` steps).
 
-Per member, the arithmetic is the same whatever N and m are (the one-member branch repeats
-the ensemble branch's expressions in the same order, no fastmath, no FMA contraction), so
-a member of an ensemble equals its single run bit for bit.
+Per member, the arithmetic is the same whatever N and m are (every member runs the same
+one-member code; no fastmath, no FMA contraction), so a member of an ensemble equals its
+single run bit for bit.
 """
 
 from __future__ import annotations

@@ -139,10 +139,24 @@ def static_slope(panto: Pantograph) -> float:
     return -1.0 / h0
 
 
+def strip_can_rotate(panto: Pantograph) -> bool:
+    """Whether the mechanism has a joint other than a slide joint (a hinge, ball or free
+    joint: the strip can pitch or roll, e.g. the CX linkage); a lumped-mass model of slide
+    joints only (the EN 50318 reference pantographs) cannot."""
+    slide = int(mujoco.mjtJoint.mjJNT_SLIDE)
+    return any(int(t) != slide for t in panto.model.jnt_type)
+
+
 def settle_in_contact(panto: Pantograph, law: ContactLaw, wire_y_m: float, wire_z_m: float,
                       force_N: float,
                       uplift_N: float = 0.0, duration_s: float = SETTLE_DURATION_S) -> bool:
     """Let the assembled pantograph settle against a fixed, level wire, at rest at the end.
+
+    A mechanism of slide joints only (`strip_can_rotate` False) is not stepped: an
+    off-centre contact exerts no moment it could respond to, and its assembly already
+    balances the force, so stepping it would end where it started (measured on the EN 50318
+    reference pantograph: 2e-16 m in qpos, 4e-12 N on σ of the run; a test keeps this
+    true); its velocities are zeroed as after a settling, and True is returned.
 
     `assemble` balances a static force at the strip's centre; the wire (stagger) touches
     the strip off-centre, so a linkage whose strip can roll (CX) would start with an
@@ -159,6 +173,11 @@ def settle_in_contact(panto: Pantograph, law: ContactLaw, wire_y_m: float, wire_
         Whether the settled state was kept.
     """
     m, d = panto.model, panto.data
+    if not strip_can_rotate(panto):
+        d.qvel[:] = 0.0
+        panto.clear_contact_force()
+        mujoco.mj_forward(m, d)
+        return True
     saved, ext = d.qpos.copy(), panto.ext_wrench.copy()
     panto.ext_wrench[panto.strip_id, 2] += uplift_N
     panto.sync_wrenches()
