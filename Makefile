@@ -1,7 +1,7 @@
 # Two entry points for a fresh machine (Python 3.11, pip, a C compiler):
 #   make demo   installs pancat into .venv and runs the main job on the embedded defaults
 #   make test   installs the test extras into .venv, runs the linters (ruff, mypy: seconds
-#               with a warm cache) and then the whole test suite
+#               with a warm cache) while the kernels compile, then the whole test suite
 # Also: make lint (ruff + mypy alone), make docs (the site, offline, --strict), make bench.
 PYTHON ?= python3
 VENV   := .venv
@@ -18,9 +18,13 @@ demo: $(BIN)/python
 	$(BIN)/python -m pip install --quiet .
 	$(BIN)/pancat study pombo2009 --out $(OUT)/pombo2009 --rerun $(OUT)/pombo2009/pombo2009.rrd
 
+# the kernels compile (python -m pancat.precompile) on one core while the linters run on
+# the other; both must succeed before the suite starts
 test: $(BIN)/python
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
-	$(MAKE) --no-print-directory lint-only
+	OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 $(BIN)/python -m pancat.precompile & warm=$$!; \
+	  $(MAKE) --no-print-directory lint-only; lint=$$?; \
+	  wait $$warm && test $$lint -eq 0
 	OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MPLBACKEND=Agg $(BIN)/python -m pytest -q
 
 lint: $(BIN)/python

@@ -1,0 +1,57 @@
+"""Compile (or load from numba's cache) the per-step kernels before they are needed.
+
+    python -m pancat.precompile
+
+A kernel is compiled at its first call and cached on disk (`pancat.kernels`); in a fresh
+install that first call costs one to two minutes in all, paid by whichever run comes
+first. This module pays it up front by running tiny cases that call every kernel of the
+common paths — EN 50318 as a two-member ensemble (FE step, slack droppers, contact,
+record), Pombo (d) (both planes, wind on the wires and on the CX), a curve (track frame,
+inertial loads), an overlap (several wires) and an imperfect line (contact-surface
+offset) — so that the runs after it start warm. `make test` runs it next to the linters,
+on the other core. The cases are short (20-200 m); their results are discarded.
+Exit status 0, or 1 with the error of the case that failed.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+CASES: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("en50318_300", ("catenary.spans=4", "run.start_m=2.0", "run.length_m=200",
+                     "analysis.spans=[2, 3]")),
+    ("pombo2009_d", ("catenary.spans=5", "run.start_m=54", "run.length_m=20",
+                     "analysis.skip_m=5")),
+    ("ln5_curve", ("run.length_m=20", "analysis.window_m=[65, 78]")),
+    ("ln5_overlap", ("run.length_m=20", "analysis.window_m=[65, 78]")),
+    ("en50318_300", ("catenary.spans=4", "run.start_m=2.0", "run.length_m=200",
+                     "analysis.spans=[2, 3]", "imperfections.seed=1",
+                     "imperfections.dropper_length_sd_m=0.002",
+                     "imperfections.profile.psd_level_m3=6.8e-6")),
+)
+"""(packaged scenario, overrides) of the warm-up runs."""
+
+
+def main() -> int:
+    """Run the warm-up cases (see module docstring); 0 when all ran."""
+    from pancat.config import load_scenario
+    from pancat.kernels import kernel_path
+    from pancat.simulation import run_ensemble
+
+    t0 = time.perf_counter()
+    for name, overrides in CASES:
+        try:
+            scenario = load_scenario(name, list(overrides))
+            run_ensemble([scenario] * (2 if name == "en50318_300" else 1))
+        except Exception as exc:  # noqa: BLE001 - reported with the case, exit 1
+            print(f"pancat.precompile: {name} {' '.join(overrides)}: "
+                  f"{type(exc).__name__}: {exc}", file=sys.stderr)
+            return 1
+    print(f"pancat.precompile: kernels ready ({kernel_path('auto')} path) in "
+          f"{time.perf_counter() - t0:.0f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
