@@ -9,7 +9,8 @@ common paths — EN 50318 as a two-member ensemble (FE step, slack droppers, con
 record), Pombo (d) (both planes, wind on the wires and on the CX), a curve (track frame,
 inertial loads), an overlap (several wires) and an imperfect line (contact-surface
 offset) — so that the runs after it start warm. `make test` runs it next to the linters,
-on the other core. The cases are short (20-200 m); their results are discarded.
+on the other core: a kernel that does not compile stops it before the suite. The
+cases are short (20-200 m); their results are discarded.
 Exit status 0, or 1 with the error of the case that failed.
 """
 
