@@ -11,7 +11,10 @@ inertial loads), an overlap (several wires) and an imperfect line (contact-surfa
 offset) — so that the runs after it start warm. `make test` runs it next to the linters,
 on the other core: a kernel that does not compile stops it before the suite. The
 cases are short (20-200 m); their results are discarded.
-Exit status 0, or 1 with the error of the case that failed.
+Exit status 0; 1 with the error of a case that failed, or when a kernel did not compile
+(it fell back to the reference path: `pancat.kernels.kernel_failed`). Where the reference
+path runs anyway (no numba, or ``PANCAT_COMPUTE_PATH=reference``) there is nothing to
+compile: status 0 at once.
 """
 
 from __future__ import annotations
@@ -40,6 +43,9 @@ def main() -> int:
     from pancat.kernels import kernel_path
     from pancat.simulation import run_ensemble
 
+    if kernel_path("auto") == "reference":  # no numba, or the reference path chosen
+        print("pancat.precompile: the reference path runs here: nothing to compile")
+        return 0
     t0 = time.perf_counter()
     for name, overrides in CASES:
         try:
@@ -49,6 +55,12 @@ def main() -> int:
             print(f"pancat.precompile: {name} {' '.join(overrides)}: "
                   f"{type(exc).__name__}: {exc}", file=sys.stderr)
             return 1
+    from pancat import kernels
+
+    if kernels._failed:  # a kernel fell back to the reference path (one warning each)
+        print(f"pancat.precompile: kernels that did not compile: {', '.join(kernels._failed)}",
+              file=sys.stderr)
+        return 1
     print(f"pancat.precompile: kernels ready ({kernel_path('auto')} path) in "
           f"{time.perf_counter() - t0:.0f} s")
     return 0
