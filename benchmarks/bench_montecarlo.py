@@ -66,31 +66,17 @@ def offset_call_time(n: int = 200_000) -> float:
     return (time.perf_counter() - t) / n
 
 
-def _members(seeds: list[int]) -> list[float | None]:
-    """sigma [N] of the members with these seeds (one process, one ensemble)."""
+def monte_carlo(n_seeds: int, workers: int) -> tuple[float, list]:
+    """Wall time [s] and sigma of every member, the seeds split over `workers` processes
+    (`run_members(..., workers=)`: one ensemble per process)."""
     from pancat.montecarlo.runner import member_value, run_members
 
     scen = [load_scenario("en50318_300", [*IMPERFECTIONS, f"imperfections.seed={s}"])
-            for s in seeds]
-    return [member_value(m, "std_force_N") for m in run_members(scen)]
-
-
-def monte_carlo(n_seeds: int, workers: int) -> tuple[float, list]:
-    """Wall time [s] and sigma of every member, the seeds split over `workers` processes."""
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor
-
-    seeds = list(range(1, n_seeds + 1))
-    chunks = [seeds[i::workers] for i in range(workers)]
+            for s in range(1, n_seeds + 1)]
     t = time.perf_counter()
-    with ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn")) as pool:
-        parts = list(pool.map(_members, chunks))
+    members = run_members(scen, workers=workers)
     wall = time.perf_counter() - t
-    values: list = [None] * n_seeds
-    for chunk, vals in zip(chunks, parts, strict=True):
-        for s, v in zip(chunk, vals, strict=True):
-            values[s - 1] = v
-    return wall, values
+    return wall, [member_value(m, "std_force_N") for m in members]
 
 
 def main() -> None:

@@ -7,17 +7,16 @@ For each scatter level (0.5, 1, 2, 4, 8 mm standard deviation, Gaussian truncate
 and each seed 1..pairs, the line is built twice: with the seed's normal draws and with
 their negatives (antithetic pair), the same draws scaled at every level. The members of a
 level run as ensembles over the ideal line's matrices (`pancat.montecarlo.run_members`),
-split over `--workers` processes. Prints the pair means, the standard error of their mean
-and the spread of σ over the members; the numbers are quoted in the imperfect-lines guide.
+split over `--workers` processes (`run_members(..., workers=)`). Prints the pair means,
+the standard error of their mean and the spread of σ over the members; the numbers are
+quoted in the imperfect-lines guide.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import multiprocessing as mp
 import statistics
-from concurrent.futures import ProcessPoolExecutor
 
 from pancat.config import load_scenario
 from pancat.montecarlo.runner import member_value, run_members
@@ -26,28 +25,20 @@ from pancat.simulation import run_scenario
 LEVELS_M = (0.0005, 0.001, 0.002, 0.004, 0.008)
 
 
-def _sigmas(members: list[tuple[float, int, bool]]) -> list[float | None]:
-    """σ [N] of members (scatter sd [m], seed, antithetic), one ensemble in this process."""
-    scen = [load_scenario("en50318_300", [f"imperfections.dropper_length_sd_m={sd}",
+def level(sd_m: float, pairs: int, workers: int) -> list[tuple[float, float]]:
+    """(σ, σ of the antithetic twin) [N] per seed 1..pairs at scatter sd_m [m]."""
+    members = [(s, a) for s in range(1, pairs + 1) for a in (False, True)]
+    scen = [load_scenario("en50318_300", [f"imperfections.dropper_length_sd_m={sd_m}",
                                           "imperfections.truncation_sd=2.0",
                                           f"imperfections.seed={seed}",
                                           f"imperfections.antithetic={str(anti).lower()}"])
-            for sd, seed, anti in members]
-    return [member_value(m, "std_force_N") for m in run_members(scen)]
-
-
-def level(sd_m: float, pairs: int, workers: int) -> list[tuple[float, float]]:
-    """(σ, σ of the antithetic twin) [N] per seed 1..pairs at scatter sd_m [m]."""
-    members = [(sd_m, s, a) for s in range(1, pairs + 1) for a in (False, True)]
-    chunks = [members[i::workers] for i in range(workers)]
-    with ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn")) as pool:
-        parts = list(pool.map(_sigmas, chunks))
-    sig: dict[tuple[int, bool], float] = {}
-    for chunk, vals in zip(chunks, parts, strict=True):
-        for (_, s, a), v in zip(chunk, vals, strict=True):
-            if v is None:
-                raise RuntimeError(f"member seed {s} antithetic {a} at {sd_m} m failed")
-            sig[(s, a)] = v
+            for seed, anti in members]
+    sig = {}
+    for (seed, anti), m in zip(members, run_members(scen, workers=workers), strict=True):
+        v = member_value(m, "std_force_N")
+        if v is None:
+            raise RuntimeError(f"member seed {seed} antithetic {anti} at {sd_m} m failed")
+        sig[(seed, anti)] = v
     return [(sig[(s, False)], sig[(s, True)]) for s in range(1, pairs + 1)]
 
 

@@ -22,43 +22,42 @@ from __future__ import annotations
 import sys
 import time
 
-CASES: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("en50318_300", ("catenary.spans=4", "run.start_m=2.0", "run.length_m=200",
+CASES: tuple[tuple[str, int, tuple[str, ...]], ...] = (
+    ("en50318_300", 2, ("catenary.spans=4", "run.start_m=2.0", "run.length_m=200",
                      "analysis.spans=[2, 3]")),
-    ("pombo2009_d", ("catenary.spans=5", "run.start_m=54", "run.length_m=20",
+    ("pombo2009_d", 1, ("catenary.spans=5", "run.start_m=54", "run.length_m=20",
                      "analysis.skip_m=5")),
-    ("ln5_curve", ("run.length_m=20", "analysis.window_m=[65, 78]")),
-    ("ln5_overlap", ("run.length_m=20", "analysis.window_m=[65, 78]")),
-    ("en50318_300", ("catenary.spans=4", "run.start_m=2.0", "run.length_m=200",
+    ("ln5_curve", 1, ("run.length_m=20", "analysis.window_m=[65, 78]")),
+    ("ln5_overlap", 1, ("run.length_m=20", "analysis.window_m=[65, 78]")),
+    ("en50318_300", 2, ("catenary.spans=4", "run.start_m=2.0", "run.length_m=200",
                      "analysis.spans=[2, 3]", "imperfections.seed=1",
                      "imperfections.dropper_length_sd_m=0.002",
                      "imperfections.profile.psd_level_m3=6.8e-6")),
 )
-"""(packaged scenario, overrides) of the warm-up runs."""
+"""(packaged scenario, ensemble members, overrides) of the warm-up runs."""
 
 
 def main() -> int:
     """Run the warm-up cases (see module docstring); 0 when all ran."""
     from pancat.config import load_scenario
-    from pancat.kernels import kernel_path
+    from pancat.kernels import failed_kernels, kernel_path
     from pancat.simulation import run_ensemble
 
     if kernel_path("auto") == "reference":  # no numba, or the reference path chosen
         print("pancat.precompile: the reference path runs here: nothing to compile")
         return 0
     t0 = time.perf_counter()
-    for name, overrides in CASES:
+    for name, members, overrides in CASES:
         try:
             scenario = load_scenario(name, list(overrides))
-            run_ensemble([scenario] * (2 if name == "en50318_300" else 1))
+            run_ensemble([scenario] * members)
         except Exception as exc:  # noqa: BLE001 - reported with the case, exit 1
             print(f"pancat.precompile: {name} {' '.join(overrides)}: "
                   f"{type(exc).__name__}: {exc}", file=sys.stderr)
             return 1
-    from pancat import kernels
-
-    if kernels._failed:  # a kernel fell back to the reference path (one warning each)
-        print(f"pancat.precompile: kernels that did not compile: {', '.join(kernels._failed)}",
+    failed = failed_kernels()  # fell back to the reference path (one warning each)
+    if failed:
+        print(f"pancat.precompile: kernels that did not compile: {', '.join(failed)}",
               file=sys.stderr)
         return 1
     print(f"pancat.precompile: kernels ready ({kernel_path('auto')} path) in "

@@ -62,3 +62,19 @@ def test_stopping_rule_stops_when_narrow_enough():
     assert ok and iv.width < 0.2 and len(values) < 3000
     values, iv, ok = stopping_rule(lambda s: float(draws[s]), range(40), 50.0, 1e-6)
     assert not ok and len(values) == 40
+
+
+def test_members_in_processes_equal_members_in_one():
+    """run_members(..., workers=2) deals the members to two spawned processes: each member's
+    statistics are those of the one-process run (a member does not depend on its ensemble)."""
+    from pancat.config import load_scenario
+    from pancat.montecarlo.runner import member_value, run_members
+
+    small = ["catenary.spans=3", "run.length_m=170", "analysis.spans=[2, 2]",
+             "imperfections.dropper_length_sd_m=0.003"]
+    scen = [load_scenario("en50318_300", [*small, f"imperfections.seed={s}"]) for s in (1, 2, 3)]
+    one, two = run_members(scen), run_members(scen, workers=2)
+    for a, b in zip(one, two, strict=True):
+        assert a.status == b.status == "ok"
+        for key in ("mean_force_N", "std_force_N", "max_uplift_support_mm"):
+            assert member_value(a, key) == member_value(b, key)

@@ -16,7 +16,7 @@ def test_a_kernel_that_fell_back_fails_the_precompile(monkeypatch, capsys):
     run = sim.run_ensemble
 
     def failing(*args, **kwargs):  # a kernel fails during the case, as kernel_failed does
-        pk._failed.append("catenary.fe_step")
+        pk._failed.append("catenary.fe_step")  # what kernel_failed records
         return run(*args, **kwargs)
 
     monkeypatch.setattr(sim, "run_ensemble", failing)

@@ -85,6 +85,11 @@ def caching_enabled() -> bool:
     return NUMBA_AVAILABLE and _cache_ok
 
 
+def failed_kernels() -> list[str]:
+    """Names of the kernels that fell back to the reference path in this process."""
+    return list(_failed)
+
+
 def kernel_failed(name: str, error: BaseException) -> None:
     """Record that kernel ``name`` cannot run here: one warning line, "reference" from now."""
     _failed.append(name)

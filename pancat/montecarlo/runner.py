@@ -41,9 +41,17 @@ def member_value(member: MemberResult, key: str) -> float | None:
     return None if v is None or not math.isfinite(v) else float(v)
 
 
-def run_members(scenarios: Sequence, progress: Callable[[int, int], None] | None = None
-                ) -> list[MemberResult]:
-    """Run every member (see module docstring); results in the order of `scenarios`."""
+def run_members(scenarios: Sequence, progress: Callable[[int, int], None] | None = None,
+                workers: int = 1) -> list[MemberResult]:
+    """Run every member (see module docstring); results in the order of `scenarios`.
+
+    With workers > 1 the members are dealt round-robin to that many spawned processes,
+    each running its share as above (one ensemble per process); the results are the same
+    as in one process (a member does not depend on its ensemble), `progress` is called as
+    each process finishes.
+    """
+    if workers > 1 and len(scenarios) > 1:
+        return _in_processes(list(scenarios), min(int(workers), len(scenarios)), progress)
     from pancat.coupling.setup import build_catenary, scenario_planes
 
     out: list[MemberResult | None] = [None] * len(scenarios)
@@ -79,6 +87,27 @@ def run_members(scenarios: Sequence, progress: Callable[[int, int], None] | None
         done += 1
         if progress is not None:
             progress(done, len(scenarios))
+    return _complete(out)
+
+
+def _in_processes(scenarios: list, workers: int,
+                  progress: Callable[[int, int], None] | None) -> list[MemberResult]:
+    """`run_members` of round-robin shares of `scenarios` in `workers` spawned processes."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    shares = [list(range(i, len(scenarios), workers)) for i in range(workers)]
+    out: list[MemberResult | None] = [None] * len(scenarios)
+    done = 0
+    with ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn")) as pool:
+        futures = {pool.submit(run_members, [scenarios[i] for i in share]): share
+                   for share in shares}
+        for fut in as_completed(futures):
+            for i, res in zip(futures[fut], fut.result(), strict=True):
+                out[i] = res
+            done += len(futures[fut])
+            if progress is not None:
+                progress(done, len(scenarios))
     return _complete(out)
 
 
