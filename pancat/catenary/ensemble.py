@@ -569,6 +569,44 @@ class EnsembleIntegrator:
                              f"line [{self.wire_x[0]}, {self.wire_x[-1]}] m")
         return out
 
+    def contact_pass_arrays(self, n_p: int) -> tuple[list[np.ndarray], bool, bool]:
+        """What `pancat.kernels.contact_pass` reads and writes of this integrator (kernel
+        path), for `n_p` pantographs per member, in its slot order from `S_WIRE_X` to
+        `S_ARM_OFFSET`: stations, member columns, the read-out's DOFs, design and state per
+        plane, the contact wire's element DOFs and point-load buffers per plane, the steady
+        arms' rows and offset. With the lateral-read-out flag and the lateral-plane flag.
+
+        The arrays stay in place for the integrator's life, except the point-load buffers,
+        made large enough here (`ensure_point_capacity`); `contact_pass_current` says
+        whether they are still the bound ones.
+        """
+        if self.path != "kernel":
+            raise ValueError("the fused contact pass needs the kernel path")
+        dv, gv, kv = self._read["vertical"]
+        dl, gl, kl = self._read["lateral"]
+        assert kv is not None  # the vertical plane always has a kernel plane
+        lat = kl is not None
+        ul, vl = (kl.u, kl.v) if kl is not None else (kv.u, kv.v)
+        kv.ensure_point_capacity(n_p)
+        kpl = self.kplanes.get("lateral")
+        if kpl is not None:
+            kpl.ensure_point_capacity(n_p)
+        pl = kpl if kpl is not None else kv  # bound but not written without the plane
+        w = WIRES["contact"]
+        edofs_l = self._elem_dofs[("lateral", w)] if kpl is not None else \
+            self._elem_dofs[("vertical", w)]
+        arrays = [self.wire_x, self.slot, dv, gv, kv.u, kv.v, dl, gl, ul, vl,
+                  self._elem_dofs[("vertical", w)], kv.pl_dof, kv.pl_val, kv.pl_cnt,
+                  edofs_l, pl.pl_dof, pl.pl_val, pl.pl_cnt, self._arm_rows, self._no_offset]
+        return arrays, lat, kpl is not None
+
+    def contact_pass_current(self, bound: Sequence[np.ndarray]) -> bool:
+        """True when the point-load buffers in `bound` (from `contact_pass_arrays`) are
+        still this integrator's (not reallocated by a later `ensure_point_capacity`)."""
+        kv = self.kplanes["vertical"]
+        kpl = self.kplanes.get("lateral", kv)
+        return bound[11] is kv.pl_dof and bound[15] is kpl.pl_dof
+
     def wire_state(self, wire: str, y: np.ndarray, z: np.ndarray, dy_dt: np.ndarray,
                    dz_dt: np.ndarray) -> None:
         """Absolute y, z [m] and rates [m/s] of a wire's nodes per member, (N, n_s) each."""

@@ -40,7 +40,9 @@ from pancat.catenary import assembly as asm
 from pancat.coupling.contact import HertzHuntCrossley, LinearPenalty
 from pancat.errors import ModelError, SimulationDiverged
 from pancat.kernels import contact as ck
+from pancat.kernels import contact_pass as kpass
 from pancat.kernels import kernel_path
+from pancat.kernels.table import ArrayTable
 from pancat.recorders.base import StepState
 from pancat.recorders.series_store import CHANNELS_CURRENT, SeriesStore
 from pancat.results.summary import STATUS_DEWIREMENT, STATUS_INTERRUPTED, STATUS_OK
@@ -315,9 +317,13 @@ class EnsembleLoop:
             None (members' own `hooks`, if any).
     """
 
+    FUSED_CONTACT = True
+    """Read-out, contact, point loads and supports in one compiled call where it can."""
+
     def __init__(self, catenary: Any, members: Sequence[Member], record_interval: int = 1,
                  path: str = "auto", wind: Any = None) -> None:
         self.catenary, self.members = catenary, list(members)
+        self._pass_err = np.full(2, -1, np.int64)
         n = len(self.members)
         if n != catenary.n_members:
             raise ValueError(f"{n} members for a catenary of {catenary.n_members}")
@@ -364,6 +370,14 @@ class EnsembleLoop:
             setattr(self, "_" + name, fn)
 
         return first
+
+    def _first_pass(self, *args: Any) -> int:
+        """The fused pass on its first call: compiled, or (a kernel that does not compile:
+        this step ran its Python form) the separate calls from now on, with their own
+        fallbacks."""
+        fn, out = ck.compiled_or_python(kpass.contact_pass, *args)
+        self._pass = fn if fn is kpass.contact_pass else None
+        return int(out)
 
     def _share_models(self) -> None:
         """One `MjModel` per distinct pantograph model: members whose assembled models are
@@ -504,6 +518,43 @@ class EnsembleLoop:
             self.ids, self.ptr, self.static_x, self.static_nodes, self.has_offset,
             self.off_par, self.off_dz, self.active, self.status, self.stops, self.load,
             self.cur, _rec(store), _counts(store))
+        self._bind_pass()
+
+    def _bind_pass(self) -> None:
+        """The fused contact pass (`pancat.kernels.contact_pass`): on the kernel path with
+        a one-contact-wire `EnsembleIntegrator` (a loop that replaces the contact, as the
+        overlap's, keeps the separate calls); its arrays bound in one table."""
+        self._pass: Callable[..., Any] | None = None
+        # a recorded step has wind to record (the ensemble's or a member's hooks')
+        self._wind_seen = self.wind is not None or any(
+            m.hooks is not None and m.hooks.wind_seen is not None for m in self.members)
+        cat = self.catenary
+        arrays_of = getattr(type(cat), "contact_pass_arrays", None)
+        if (not self.FUSED_CONTACT or arrays_of is None or self.contact_path != "kernel"
+                or getattr(cat, "path", "reference") != "kernel"):
+            return
+        cat_arrays, lateral_read, lateral_plane = cat.contact_pass_arrays(self.n_p)
+        store = self.store
+        n = self.n_members
+        rec_support = store.support if store is not None else np.zeros((1, n, 0))
+        rec_t = store.t_s if store is not None else np.zeros(1)
+        arrays = [self.work, self.x_w, self.wire, self.params, self.frame, self.ids,
+                  self.ptr, self.static_x, self.static_nodes, self.off_par, self.off_dz,
+                  self.active, self.status, self.stops, self.load, self.cur, _rec(store),
+                  _counts(store), *cat_arrays, self.arm_static, self.support_now,
+                  rec_support, rec_t, self._pass_err]
+        self._pass_bound = cat_arrays
+        self._pass_tab = ArrayTable([(a, *kind) for a, kind in
+                                     zip(arrays, kpass.SLOT_KINDS, strict=True)])
+        self._pass_ints = np.zeros(kpass.N_INTS, np.int64)
+        ints = (kpass.I_NP, kpass.I_HAS_OFFSET, kpass.I_LATERAL_READ, kpass.I_LATERAL_PLANE,
+                kpass.I_MEMBERS)
+        self._pass_ints[list(ints)] = (self.n_p, self.has_offset, lateral_read,
+                                       lateral_plane, n)
+        fn = kpass.contact_pass
+        if not hasattr(fn, "py_func"):  # numba missing: the decorator returned Python
+            return
+        self._pass = self._first_pass
 
     def start_recording(self, n_samples: int | None = None) -> SeriesStore:
         """Preallocate the built-in record (every `record_interval` steps)."""
@@ -540,17 +591,28 @@ class EnsembleLoop:
                     hooks.on_pantographs(t, members[k].pantographs)
                 except (ValueError, ArithmeticError, ModelError) as exc:
                     self._hook_failed(k, exc)
-        cat.contact_wire(self._xw2, self.wire)
         store = self.store
         i_rec = -1
         if store is not None and i % self.record_interval == 0:
             i_rec = i // self.record_interval
-            store.t_s[i_rec] = t
-        changed = self._contact_apply(*self._apply_args, t, i_rec)
-        diverged = self._contact_stops() if changed else ()
-        if i_rec >= 0 or recorders:
-            self._record(i, t, i_rec, recorders, diverged)
-        cat.set_contact_loads(self.load_x, self.load_fz, self.load_fy if self._lateral else None)
+        if self._pass is not None and cat.contact_pass_current(self._pass_bound):
+            # read-out, contact, point loads and supports in one call (bit-identical)
+            changed = self._pass(self._pass_tab.table, self._pass_ints, t, i_rec)
+            if changed < 0:
+                self._pass_failed()
+            diverged = self._contact_stops() if changed else ()
+            if (i_rec >= 0 and self._wind_seen) or recorders:
+                self._record(i, t, i_rec, recorders, diverged, supports=False)
+        else:
+            cat.contact_wire(self._xw2, self.wire)
+            if i_rec >= 0:
+                store.t_s[i_rec] = t
+            changed = self._contact_apply(*self._apply_args, t, i_rec)
+            diverged = self._contact_stops() if changed else ()
+            if i_rec >= 0 or recorders:
+                self._record(i, t, i_rec, recorders, diverged)
+            cat.set_contact_loads(self.load_x, self.load_fz,
+                                  self.load_fy if self._lateral else None)
         for k in diverged:
             self._stop(k, self.monitor.contact_stop(k))
         if wind is not None:
@@ -595,10 +657,22 @@ class EnsembleLoop:
             for p, cp in enumerate(self.members[kk].pantographs):
                 cp.x_m = float(self.base_x[kk * n_p + p])
 
+    def _pass_failed(self) -> None:
+        """The fused pass found an x outside the line: the error the separate calls give."""
+        bad_read, bad_load = (int(e) for e in self._pass_err)
+        self._pass_err[:] = -1
+        bad, what = (bad_read, "pantograph") if bad_read >= 0 else (bad_load, "load")
+        k, p = divmod(bad, self.n_p)
+        x = self._xw2[k, p] if bad_read >= 0 else self.load_x[k, p]
+        wire_x = self.catenary.wire_x
+        raise ValueError(f"x = {x} m (member {k}, {what} {p}) is outside the line "
+                         f"[{wire_x[0]}, {wire_x[-1]}] m")
+
     def _record(self, i: int, t: float, i_rec: int,
                 recorders: Sequence[Sequence[Recorder]] | None,
-                skip: set[int] | tuple[()]) -> None:
-        """Wind and supports of the recorded step, and the extra recorders that are due."""
+                skip: set[int] | tuple[()], supports: bool = True) -> None:
+        """Wind and supports of the recorded step, and the extra recorders that are due
+        (supports False: the fused pass has written them)."""
         due = []
         if recorders:
             for k, recs in enumerate(recorders):
@@ -608,8 +682,9 @@ class EnsembleLoop:
                             due.append((k, r))
         if i_rec < 0 and not due:
             return
-        self.catenary.steady_arm_uplift(self.support_now)
-        np.subtract(self.support_now, self.arm_static, out=self.support_now)
+        if supports:
+            self.catenary.steady_arm_uplift(self.support_now)
+            np.subtract(self.support_now, self.arm_static, out=self.support_now)
         wind = self.wind is not None
         if wind:
             self.wind.wind_seen(t, self.wind_now)
@@ -622,7 +697,8 @@ class EnsembleLoop:
             assert self.store is not None  # i_rec >= 0 only when recording
             if wind:
                 self.store.wind[i_rec] = self.wind_now.reshape(-1)
-            self.store.support[i_rec] = self.support_now
+            if supports:
+                self.store.support[i_rec] = self.support_now
         for k, r in due:
             r.on_step(i, t, self.states[k])
 

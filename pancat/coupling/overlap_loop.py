@@ -110,6 +110,8 @@ class OverlapLoop(EnsembleLoop):
     Args: as `EnsembleLoop` (``catenary`` the model's ensemble integrator).
     """
 
+    FUSED_CONTACT = False  # its contact pass reads every wire (`contact_apply_wires`)
+
     def __init__(self, catenary: Any, members: Sequence[Member], record_interval: int = 1,
                  path: str = "auto", wind: Any = None) -> None:
         n_p = len(members[0].pantographs)
