@@ -7,7 +7,9 @@ one BLAS thread), alternating base and current code, the best of `--repeat` kept
 
 (b) EN 50318 at 300 km/h at the validated settings (h = 0.5 m, dt = 1 ms): the loop's
     CPU time per step and as real-time factor (simulated / loop time), with the breakdown
-    FE / contact / recording / MuJoCo and loop (from a second, instrumented pass);
+    FE / contact / recording / MuJoCo and loop (from a second, instrumented pass; the
+    current code's fused contact pass also writes the record of the contact and the
+    supports: counted as contact);
 (c) Pombo (d) as packaged (both planes, wind): loop time per step, real-time factor and
     set-up time (building the line, pantograph, wind tables and static start).
 
@@ -99,6 +101,9 @@ DRIVER = textwrap.dedent('''
                 wrap(ens.catenary, attr, "contact")
             for attr in ("_strip_world", "_contact_apply"):
                 wrap(ens, attr, "contact")
+            if getattr(ens, "_pass", None) is not None:
+                # the fused pass: read-out, contact, point loads, the supports' record
+                wrap(ens, "_pass", "contact")
             wrap(ens, "_record", "recording")
             if ens.wind is not None:
                 wrap(ens.wind, "on_pantographs", "wind")

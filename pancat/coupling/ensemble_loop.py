@@ -324,6 +324,7 @@ class EnsembleLoop:
                  path: str = "auto", wind: Any = None) -> None:
         self.catenary, self.members = catenary, list(members)
         self._pass_err = np.full(2, -1, np.int64)
+        self._pass: Callable[..., Any] | None = None
         n = len(self.members)
         if n != catenary.n_members:
             raise ValueError(f"{n} members for a catenary of {catenary.n_members}")
@@ -375,7 +376,9 @@ class EnsembleLoop:
         """The fused pass on its first call: compiled, or (a kernel that does not compile:
         this step ran its Python form) the separate calls from now on, with their own
         fallbacks."""
-        fn, out = ck.compiled_or_python(kpass.contact_pass, *args)
+        fn, out = ck.compiled_or_python(
+            kpass.contact_pass, *args, then="the loop calls the read-out, contact and loads "
+            "one by one")
         self._pass = fn if fn is kpass.contact_pass else None
         return int(out)
 
@@ -524,7 +527,7 @@ class EnsembleLoop:
         """The fused contact pass (`pancat.kernels.contact_pass`): on the kernel path with
         a one-contact-wire `EnsembleIntegrator` (a loop that replaces the contact, as the
         overlap's, keeps the separate calls); its arrays bound in one table."""
-        self._pass: Callable[..., Any] | None = None
+        self._pass = None
         # a recorded step has wind to record (the ensemble's or a member's hooks')
         self._wind_seen = self.wind is not None or any(
             m.hooks is not None and m.hooks.wind_seen is not None for m in self.members)
@@ -605,7 +608,7 @@ class EnsembleLoop:
                 self._record(i, t, i_rec, recorders, diverged, supports=False)
         else:
             cat.contact_wire(self._xw2, self.wire)
-            if i_rec >= 0:
+            if store is not None and i_rec >= 0:
                 store.t_s[i_rec] = t
             changed = self._contact_apply(*self._apply_args, t, i_rec)
             diverged = self._contact_stops() if changed else ()

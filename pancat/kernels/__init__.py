@@ -86,8 +86,15 @@ def caching_enabled() -> bool:
 
 
 def failed_kernels() -> list[str]:
-    """Names of the kernels that fell back to the reference path in this process."""
+    """Names of the kernels that fell back in this process (to the reference path, or a
+    contact kernel to its Python form or the separate calls)."""
     return list(_failed)
+
+
+def record_failure(name: str) -> None:
+    """Record that kernel ``name`` fell back to its Python form (`failed_kernels`); the
+    caller says so."""
+    _failed.append(name)
 
 
 def kernel_failed(name: str, error: BaseException) -> None:

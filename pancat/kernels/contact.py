@@ -38,7 +38,7 @@ from typing import Any
 
 import numpy as np
 
-from pancat.kernels import NUMBA_AVAILABLE, njit
+from pancat.kernels import NUMBA_AVAILABLE, njit, record_failure
 
 ST_RUNNING, ST_WIRE, ST_STRIP, ST_FORCE, ST_PARALLEL, ST_DEWIRED = 0, 1, 2, 3, 4, 5
 LAW_LINEAR, LAW_HERTZ = 0, 1
@@ -64,10 +64,12 @@ N_STOPS = 8
 _ARRAYS: weakref.WeakValueDictionary = weakref.WeakValueDictionary()
 
 
-def compiled_or_python(kernel: Callable[..., Any], *args: Any
+def compiled_or_python(kernel: Callable[..., Any], *args: Any,
+                       then: str = "the contact runs its Python (reference) form"
                        ) -> tuple[Callable[..., Any], Any]:
-    """Call `kernel(*args)`; if numba fails to compile it, say so once (stderr) and call
-    its Python function instead. Returns (the function to use from now on, its result)."""
+    """Call `kernel(*args)`; if numba fails to compile it, say so once (stderr, ending
+    with `then`), record it (`pancat.kernels.failed_kernels`) and call its Python function
+    instead. Returns (the function to use from now on, its result)."""
     py = getattr(kernel, "py_func", None)
     if py is None:
         return kernel, kernel(*args)
@@ -78,8 +80,9 @@ def compiled_or_python(kernel: Callable[..., Any], *args: Any
 
         if not isinstance(exc, NumbaError):
             raise
-        print(f"pancat: compiling {py.__name__} failed ({type(exc).__name__}): the contact "
-              "runs its Python (reference) form", file=sys.stderr)
+        record_failure(py.__name__)
+        print(f"pancat: compiling {py.__name__} failed ({type(exc).__name__}): {then}",
+              file=sys.stderr)
         return py, py(*args)
 
 
