@@ -156,3 +156,23 @@ def test_a_slide_only_pantograph_is_not_stepped_to_settle(monkeypatch):
 
     cx = prepare_run(scenario_with(crawl, "pombo2009_a"))
     assert start.strip_can_rotate(cx.loop.pantographs[0].panto)
+
+
+def test_the_compiled_settling_ends_where_the_python_settling_ends(monkeypatch):
+    """The CX settles against the wire with its contact compiled
+    (`kernels.contact.settle_contact`): the same formulas in the same order as the Python
+    loop, so the settled state is the same to the bit."""
+    import pancat.coupling.start as start
+
+    def crawl(data):
+        data["run"].update(speed_kmh=0.036, length_m=0.01)
+        data["analysis"]["skip_m"] = 0.0
+
+    sc = scenario_with(crawl, "pombo2009_a")
+    compiled = prepare_run(sc).loop.pantographs[0].panto.data
+    monkeypatch.setattr(start, "_settle_compiled", lambda *args: None)
+    python = prepare_run(sc).loop.pantographs[0].panto.data
+    assert np.array_equal(compiled.qpos, python.qpos)
+    monkeypatch.setattr(start, "settle_in_contact", lambda *args: True)
+    assembled = prepare_run(sc).loop.pantographs[0].panto.data
+    assert np.abs(assembled.qpos - compiled.qpos).max() > 1e-7  # the settling moved it

@@ -126,15 +126,8 @@ class PantographContact:
         frame[ck.FR_ORIGIN:ck.FR_ORIGIN + 3] = (math.nan, cp.base_lateral_m, cp.base_height_m)
         frame[ck.FR_VEL:ck.FR_VEL + 3] = (speed_m_per_s, 0.0, 0.0)
         frame[ck.FR_OMEGA:ck.FR_OMEGA + 3] = 0.0
-        m, p = self.panto.model, self.panto
-        site_p, site_q = p._site_p, p._site_q
-        body_p, body_q = int(m.site_bodyid[site_p]), int(m.site_bodyid[site_q])
-        self.ids = (site_p, site_q, body_p, body_q, int(m.body_rootid[body_p]),
-                    int(m.body_rootid[body_q]), p.strip_id, m.nsite, m.nbody)
-        d = p.data
-        self.arrays = (d.site_xpos, d.cvel, d.subtree_com, d.xipos, d.xfrc_applied,
-                       p._strip_sum, p._contact)  # kept alive with the loop
-        self.ptr = tuple(ck.address(a) for a in self.arrays)
+        # the arrays are kept alive with the loop
+        self.ids, self.ptr, self.arrays = ck.pantograph_tables(self.panto)
 
     def base_position(self, t: float) -> float:
         """Base x at time t [s]: (start - offset) + V t, as the contact kernel computes it."""

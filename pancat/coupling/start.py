@@ -39,7 +39,10 @@ from pancat.catenary.assembly import CONTACT
 from pancat.catenary.loads import WireStencil
 from pancat.coupling.contact_geometry import strip_contact_point
 from pancat.coupling.cosim import CoupledPantograph
+from pancat.coupling.ensemble_loop import law_parameters
 from pancat.errors import InputError
+from pancat.kernels import contact as ck
+from pancat.kernels import kernel_path
 from pancat.log import get_logger
 
 if TYPE_CHECKING:
@@ -149,7 +152,8 @@ def strip_can_rotate(panto: Pantograph) -> bool:
 
 def settle_in_contact(panto: Pantograph, law: ContactLaw, wire_y_m: float, wire_z_m: float,
                       force_N: float,
-                      uplift_N: float = 0.0, duration_s: float = SETTLE_DURATION_S) -> bool:
+                      uplift_N: float = 0.0, duration_s: float = SETTLE_DURATION_S,
+                      path: str = "auto") -> bool:
     """Let the assembled pantograph settle against a fixed, level wire, at rest at the end.
 
     A mechanism of slide joints only (`strip_can_rotate` False) is not stepped: an
@@ -169,6 +173,10 @@ def settle_in_contact(panto: Pantograph, law: ContactLaw, wire_y_m: float, wire_
     as a vertical force at the strip's centre of mass (the run's hooks apply the real
     wrenches from the first step).
 
+    The contact of each step is compiled (`pancat.kernels.contact.settle_contact`, the
+    same formulas in the same order: the same settled state) unless `path` (as
+    `pancat.kernels.kernel_path`) is "reference" or the kernel does not compile.
+
     Returns:
         Whether the settled state was kept.
     """
@@ -181,19 +189,11 @@ def settle_in_contact(panto: Pantograph, law: ContactLaw, wire_y_m: float, wire_
     saved, ext = d.qpos.copy(), panto.ext_wrench.copy()
     panto.ext_wrench[panto.strip_id, 2] += uplift_N
     panto.sync_wrenches()
-    force = 0.0
-    for _ in range(int(round(duration_s / panto.timestep))):
-        panto.step1()
-        p, q = panto.strip_P.tolist(), panto.strip_Q.tolist()
-        vp, vq = (v.tolist() for v in panto.contact_segment_velocity())
-        c = strip_contact_point(p, q, vp, vq, 0.5 * (p[0] + q[0]), wire_y_m, wire_z_m)
-        force = law.force(c.penetration_m, 0.0)
-        if force > 0.0:
-            force = max(force + SETTLE_DAMPING_NS_PER_M * c.penetration_rate_m_per_s, 0.0)
-        nx, ny, nz = c.normal
-        panto.apply_contact_force(-force * nx, -force * ny, -force * nz, *c.point)
-        panto.step2()
-    settled = law.force(c.penetration_m, 0.0)
+    n_steps = int(round(duration_s / panto.timestep))
+    pen = _settle_compiled(panto, law, wire_y_m, wire_z_m, n_steps, path)
+    if pen is None:
+        pen = _settle_python(panto, law, wire_y_m, wire_z_m, n_steps)
+    settled = law.force(pen, 0.0)
     kept: bool = abs(settled - force_N) <= SETTLE_TOLERANCE * force_N
     if not kept:
         _log.warning("static start: the settling in contact was discarded (settled force "
@@ -206,6 +206,54 @@ def settle_in_contact(panto: Pantograph, law: ContactLaw, wire_y_m: float, wire_
     panto.clear_contact_force()
     mujoco.mj_forward(m, d)
     return kept
+
+
+def _settle_python(panto: Pantograph, law: ContactLaw, wire_y_m: float, wire_z_m: float,
+                   n_steps: int) -> float:
+    """The settling steps with the contact in Python; returns the last penetration [m]."""
+    pen = 0.0
+    for _ in range(n_steps):
+        panto.step1()
+        p, q = panto.strip_P.tolist(), panto.strip_Q.tolist()
+        vp, vq = (v.tolist() for v in panto.contact_segment_velocity())
+        c = strip_contact_point(p, q, vp, vq, 0.5 * (p[0] + q[0]), wire_y_m, wire_z_m)
+        force = law.force(c.penetration_m, 0.0)
+        if force > 0.0:
+            force = max(force + SETTLE_DAMPING_NS_PER_M * c.penetration_rate_m_per_s, 0.0)
+        nx, ny, nz = c.normal
+        panto.apply_contact_force(-force * nx, -force * ny, -force * nz, *c.point)
+        panto.step2()
+        pen = c.penetration_m
+    return pen
+
+
+def _settle_compiled(panto: Pantograph, law: ContactLaw, wire_y_m: float, wire_z_m: float,
+                     n_steps: int, path: str) -> float | None:
+    """The settling steps with the compiled contact (`ck.settle_contact`); the last
+    penetration [m], or None (reference path or no numba: nothing was stepped)."""
+    kernel = ck.settle_contact
+    if kernel_path(path) != "kernel" or not hasattr(kernel, "py_func"):
+        return None
+    ids, ptr, arrays = ck.pantograph_tables(panto)
+    ids_a, ptr_a = np.array(ids, np.int64), np.array(ptr, np.int64)
+    row = law_parameters(law)
+    res = np.empty(10)
+    args = (ptr_a, ids_a, float(wire_y_m), float(wire_z_m), int(row[0]), *row[1:],
+            SETTLE_DAMPING_NS_PER_M, res)
+    m, d = panto.model, panto.data
+    step1, step2 = mujoco.mj_step1, mujoco.mj_step2
+    fn: Any = kernel
+    pen = 0.0
+    for i in range(n_steps):
+        step1(m, d)
+        if i == 0:  # compiled (or loaded) here; a kernel that fails runs in Python
+            fn, pen = ck.compiled_or_python(kernel, *args,
+                                            then="the settling runs its Python form")
+        else:
+            pen = fn(*args)
+        step2(m, d)
+    del arrays  # kept alive until here
+    return float(pen)
 
 
 def _assemble(cp: CoupledPantograph, height: float, force: float, k: int, x: float,

@@ -397,3 +397,67 @@ def contact_apply(work, x_w, wire, params, n_p, frame, ids, ptr, static_x, stati
                     rec[c, i_rec, j] = cur[c, j]
             counts[k] += 1
     return changed
+
+
+def pantograph_tables(panto: Any) -> tuple[tuple[int, ...], tuple[int, ...], tuple[Any, ...]]:
+    """(ids, addresses, arrays) of one pantograph for the kernels: a row of `ids`
+    (ID_*), a row of `ptr` (PTR_*: its `MjData` arrays and the strip's wrench buffers,
+    registered by `address`) and the arrays themselves (keep them alive with the row)."""
+    m, d = panto.model, panto.data
+    site_p, site_q = panto._site_p, panto._site_q
+    body_p, body_q = int(m.site_bodyid[site_p]), int(m.site_bodyid[site_q])
+    ids = (site_p, site_q, body_p, body_q, int(m.body_rootid[body_p]),
+           int(m.body_rootid[body_q]), panto.strip_id, m.nsite, m.nbody)
+    arrays = (d.site_xpos, d.cvel, d.subtree_com, d.xipos, d.xfrc_applied,
+              panto._strip_sum, panto._contact)
+    return ids, tuple(address(a) for a in arrays), arrays
+
+
+@njit
+def settle_contact(ptr, ids, y_w, z_w, law, k_stiff, c_damp, exponent, damping, res):
+    """The contact of one settling step against a fixed level wire at (y_w, z_w) [m]
+    (train frame), after `mj_step1`: what `coupling.start.settle_in_contact` does per step
+    in Python, the same formulas in the same order (site velocities as
+    `mj_objectVelocity`, `strip_contact_point`, the law at zero rate plus `damping`
+    [N s/m] times the rate while in contact, the wrench about the strip's centre of mass
+    into `xfrc_applied` and the pantograph's contact buffer).
+
+    Args:
+        ptr, ids: the pantograph's rows (`pantograph_tables`); law, k_stiff, c_damp,
+            exponent: as `law_force`; res: work (10,) (`contact_geometry`'s output).
+
+    Returns:
+        The penetration [m] of the step.
+    """
+    nsite, nbody = ids[ID_NSITE], ids[ID_NBODY]
+    sp = mj_view(ptr[PTR_SITE_XPOS], nsite, 3)
+    cv = mj_view(ptr[PTR_CVEL], nbody, 6)
+    sc = mj_view(ptr[PTR_SUBTREE_COM], nbody, 3)
+    ends = np.empty(12)
+    i_p, i_q = ids[ID_SITE_P], ids[ID_SITE_Q]
+    for c in range(3):
+        ends[c] = sp[i_p, c]
+        ends[3 + c] = sp[i_q, c]
+    _site_velocity(cv, sc, sp[i_p], ids[ID_BODY_P], ids[ID_ROOT_P], ends, 6)
+    _site_velocity(cv, sc, sp[i_q], ids[ID_BODY_Q], ids[ID_ROOT_Q], ends, 9)
+    x_w = 0.5 * (ends[0] + ends[3])
+    contact_geometry(ends, x_w, y_w, z_w, 0.0, 0.0, 0.0, 0.0, res)
+    pen, rate = res[5], res[6]
+    f = law_force(law, k_stiff, c_damp, exponent, pen, 0.0)
+    if f > 0.0:
+        f = max(f + damping * rate, 0.0)
+    fx, fy, fz = -f * res[7], -f * res[8], -f * res[9]
+    b = ids[ID_STRIP]
+    com = mj_view(ptr[PTR_XIPOS], nbody, 3)
+    xf = mj_view(ptr[PTR_XFRC], nbody, 6)
+    ss = mj_view(ptr[PTR_STRIP_SUM], 1, 6)
+    wr = mj_view(ptr[PTR_WRENCH], 1, 6)
+    rx, ry, rz = res[0] - com[b, 0], res[1] - com[b, 1], res[2] - com[b, 2]
+    wr[0, 0], wr[0, 1], wr[0, 2] = fx, fy, fz
+    wr[0, 3] = ry * fz - rz * fy
+    wr[0, 4] = rz * fx - rx * fz
+    wr[0, 5] = rx * fy - ry * fx
+    for c in range(6):
+        xf[b, c] = ss[0, c] + wr[0, c]
+    return pen
+
