@@ -278,6 +278,26 @@ def surface_offset(x0, dx, dz, m, x):
     return dz[i] + w * (dz[i + 1] - dz[i]), (dz[i + 1] - dz[i]) / dx
 
 
+@njit(inline="always")  # no call (and no array refcounting) per pantograph
+def _strip_wrench(ptr, ids, px, py, pz, fx, fy, fz):
+    """Force (fx, fy, fz) [N] at (px, py, pz) [m] (train frame) on the strip: the wrench
+    about the strip's centre of mass into the pantograph's contact buffer, and its
+    xfrc_applied row = the non-contact wrench + that (as `Pantograph.apply_contact_force`).
+    ptr, ids: the pantograph's rows (`pantograph_tables`)."""
+    b, nbody = ids[ID_STRIP], ids[ID_NBODY]
+    com = mj_view(ptr[PTR_XIPOS], nbody, 3)
+    xf = mj_view(ptr[PTR_XFRC], nbody, 6)
+    ss = mj_view(ptr[PTR_STRIP_SUM], 1, 6)
+    wr = mj_view(ptr[PTR_WRENCH], 1, 6)
+    rx, ry, rz = px - com[b, 0], py - com[b, 1], pz - com[b, 2]
+    wr[0, 0], wr[0, 1], wr[0, 2] = fx, fy, fz
+    wr[0, 3] = ry * fz - rz * fy
+    wr[0, 4] = rz * fx - rx * fz
+    wr[0, 5] = rx * fy - ry * fx
+    for c in range(6):
+        xf[b, c] = ss[0, c] + wr[0, c]
+
+
 @njit
 def contact_apply(work, x_w, wire, params, n_p, frame, ids, ptr, static_x, static_nodes,
                   has_offset, off_par, off_dz, active, status, stops, load, cur, rec, counts,
@@ -363,19 +383,7 @@ def contact_apply(work, x_w, wire, params, n_p, frame, ids, ptr, static_x, stati
             px = fr[0] * ex + fr[3] * ey + fr[6] * ez
             py = fr[1] * ex + fr[4] * ey + fr[7] * ez
             pz = fr[2] * ex + fr[5] * ey + fr[8] * ez
-            b = ids[j, ID_STRIP]
-            nbody = ids[j, ID_NBODY]
-            com = mj_view(ptr[j, PTR_XIPOS], nbody, 3)
-            xf = mj_view(ptr[j, PTR_XFRC], nbody, 6)
-            ss = mj_view(ptr[j, PTR_STRIP_SUM], 1, 6)
-            wr = mj_view(ptr[j, PTR_WRENCH], 1, 6)
-            rx, ry, rz = px - com[b, 0], py - com[b, 1], pz - com[b, 2]
-            wr[0, 0], wr[0, 1], wr[0, 2] = fx, fy, fz
-            wr[0, 3] = ry * fz - rz * fy
-            wr[0, 4] = rz * fx - rx * fz
-            wr[0, 5] = rx * fy - ry * fx
-            for c in range(6):
-                xf[b, c] = ss[0, c] + wr[0, c]
+            _strip_wrench(ptr[j], ids[j], px, py, pz, fx, fy, fz)
             load[0, j], load[1, j], load[2, j] = cx, f * nz, f * ny
             w[WK_POINT], w[WK_POINT + 1], w[WK_POINT + 2] = cx, cy, cz
             w[WK_FORCE], w[WK_FORCE + 1], w[WK_FORCE + 2] = f * nx, f * ny, f * nz
@@ -446,18 +454,6 @@ def settle_contact(ptr, ids, y_w, z_w, law, k_stiff, c_damp, exponent, damping, 
     f = law_force(law, k_stiff, c_damp, exponent, pen, 0.0)
     if f > 0.0:
         f = max(f + damping * rate, 0.0)
-    fx, fy, fz = -f * res[7], -f * res[8], -f * res[9]
-    b = ids[ID_STRIP]
-    com = mj_view(ptr[PTR_XIPOS], nbody, 3)
-    xf = mj_view(ptr[PTR_XFRC], nbody, 6)
-    ss = mj_view(ptr[PTR_STRIP_SUM], 1, 6)
-    wr = mj_view(ptr[PTR_WRENCH], 1, 6)
-    rx, ry, rz = res[0] - com[b, 0], res[1] - com[b, 1], res[2] - com[b, 2]
-    wr[0, 0], wr[0, 1], wr[0, 2] = fx, fy, fz
-    wr[0, 3] = ry * fz - rz * fy
-    wr[0, 4] = rz * fx - rx * fz
-    wr[0, 5] = rx * fy - ry * fx
-    for c in range(6):
-        xf[b, c] = ss[0, c] + wr[0, c]
+    _strip_wrench(ptr, ids, res[0], res[1], res[2], -f * res[7], -f * res[8], -f * res[9])
     return pen
 
