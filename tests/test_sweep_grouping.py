@@ -11,6 +11,7 @@ import pytest
 from pancat.errors import InputError
 from pancat.resources import scenarios_dir
 from pancat.sweep import load_sweep, run_sweep
+from pancat.sweep.cache import wind_key
 from pancat.sweep.cases import execute_case, run_scenario_case
 from pancat.sweep.grouping import (
     SWEET_SPOT,
@@ -19,6 +20,7 @@ from pancat.sweep.grouping import (
     execute_group,
     plan_groups,
     run_ensemble_cases,
+    wind_sharing_order,
 )
 from tests.sweep_runners import FailOn, synthetic_runner
 
@@ -72,10 +74,36 @@ def test_groups_hold_only_compatible_cases_evenly_in_sweep_order(tmp_path):
     assert sorted(len(g) for g in groups) == [3, 3, 3]  # 6 of one key (3 + 3), 3 of dt/2
     flat = [c.case_id for g in groups for c in g]
     assert sorted(flat) == sorted(c.case_id for c in cases)
-    for g in groups:
+    order = [c.case_id for c in wind_sharing_order(cases)]
+    for g in groups:  # the sweep order, the cases sharing a wind field together
         ids = [c.case_id for c in g]
-        assert ids == sorted(ids, key=[c.case_id for c in cases].index)
+        assert ids == sorted(ids, key=order.index)
     assert all(len(g) == 1 for g in plan_groups(cases, group_size=1))
+
+
+def _share(case):
+    return None if case.wind_field_duration_s is None else (
+        wind_key(case.scenario), case.wind_field_duration_s)
+
+
+def test_cases_sharing_a_wind_field_share_a_group(tmp_path):
+    """The train speeds of a wind point come into one group, next to each other (the
+    sweep order otherwise): the group generates their field once."""
+    cases = load_sweep(_write(tmp_path, GRID)).cases
+    groups = plan_groups(cases, group_size=4)
+    shared = [_share(c) for c in cases if _share(c) is not None]
+    assert len(shared) == 2 * len(set(shared))  # two train speeds per wind point
+    where = {}
+    for k, g in enumerate(groups):
+        keys = [_share(c) for c in g]
+        for key in set(keys) - {None}:
+            at = [i for i, x in enumerate(keys) if x == key]
+            assert at == list(range(at[0], at[0] + len(at)))  # adjacent
+            assert where.setdefault(key, k) == k  # and in one group only
+    ordered = wind_sharing_order(cases)
+    assert sorted(c.case_id for c in ordered) == sorted(c.case_id for c in cases)
+    speeds = [c.point[0] for c in ordered if _share(c) is not None]
+    assert speeds[:4] == [250, 300, 250, 300]
 
 
 def test_default_group_size_from_cores_and_memory():

@@ -111,14 +111,16 @@ def plan_groups(cases: Sequence[SweepCase], group_size: int | None,
     """Cut `cases` into ensembles: same `ensemble_key`, at most `group_size` each.
 
     Groups of a key are as even as possible (sizes differ by at most one) and keep the
-    sweep order inside; keys come in order of their first case. group_size None: per key,
-    `default_group_size`; 1: every case alone (today's sweep).
+    sweep order inside, except that the cases of a key that share a wind field (the train
+    speeds of a wind point: `wind_sharing_order`) come next to each other, so one group
+    generates their field once; keys come in order of their first case. group_size None:
+    per key, `default_group_size`; 1: every case alone (today's sweep).
     """
     buckets: dict[tuple, list[SweepCase]] = {}
     for c in cases:
         buckets.setdefault(ensemble_key(c.scenario), []).append(c)
     groups = []
-    for members in buckets.values():
+    for members in (wind_sharing_order(m) for m in buckets.values()):
         size = (default_group_size(len(members), n_workers) if group_size is None
                 else int(group_size))
         n_groups = math.ceil(len(members) / size)
@@ -129,6 +131,31 @@ def plan_groups(cases: Sequence[SweepCase], group_size: int | None,
             groups.append(members[start:stop])
             start = stop
     return groups
+
+
+def _share_key(case: SweepCase, i: int) -> tuple:
+    """What the case's wind field is shared by: `pancat.sweep.cache.wind_key` and the
+    field duration; ("own", i) for a case without generated wind."""
+    from pancat.sweep.cache import wind_key
+
+    if case.wind_field_duration_s is None:
+        return ("own", i)
+    return (wind_key(case.scenario), case.wind_field_duration_s)
+
+
+def wind_sharing_order(cases: Sequence[SweepCase]) -> list[SweepCase]:
+    """`cases` with those that share a wind field next to each other (stable).
+
+    Sharing: the same `pancat.sweep.cache.wind_key` and field duration (the cases of one
+    wind point at every train speed). Groups come in order of their first case, each in
+    sweep order; a case without generated wind keeps its place. The results do not
+    depend on the order (every member's field is its part of one fixed realisation, and a
+    member equals its single run); the order only lets a worker's field cache hit.
+    """
+    first: dict[tuple, int] = {}
+    rank = [first.setdefault(_share_key(c, i), len(first)) for i, c in enumerate(cases)]
+    order = sorted(range(len(cases)), key=rank.__getitem__)
+    return [cases[i] for i in order]
 
 
 def compute_path() -> str:
@@ -281,4 +308,4 @@ def mixed_paths(records) -> list[str]:
 
 
 __all__ = ["CaseRunnerGroup", "default_group_size", "ensemble_key", "execute_group",
-           "mixed_paths", "plan_groups", "run_ensemble_cases"]
+           "mixed_paths", "plan_groups", "run_ensemble_cases", "wind_sharing_order"]
