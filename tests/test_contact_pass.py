@@ -132,3 +132,23 @@ def test_a_pass_that_does_not_compile_falls_back_to_the_separate_calls(monkeypat
     _identical(_run(scenarios, True, steps=300, compiles=False), separate)
     err = capsys.readouterr().err
     assert "contact_pass" in err and pk.failed_kernels() == ["contact_pass"]
+
+
+def test_the_pantographs_wind_in_one_call_gives_the_python_loops_bits(monkeypatch):
+    """`kernels.wind_loads.pantograph_wrenches` (rows, external wrenches and
+    `sync_wrenches` of every pantograph in one call) against the table rows written by
+    the Python loop: the same record, bit for bit."""
+    from pancat.coupling.wind_ensemble import EnsembleWind
+
+    sc = load_scenario("pombo2009_d", ["catenary.spans=8", "run.start_m=54",
+                                       "run.length_m=60", "analysis.skip_m=0"])
+    one_call = _run([sc], True, steps=400)
+    bind = EnsembleWind._bind_wrenches
+
+    def python_loop(self, tabs):
+        bind(self, tabs)
+        assert self._w_bind is not None  # the one call would have run
+        self._w_bind = None
+
+    monkeypatch.setattr(EnsembleWind, "_bind_wrenches", python_loop)
+    _identical(one_call, _run([sc], True, steps=400))

@@ -33,6 +33,7 @@ import numpy as np
 
 from pancat.coupling.wind_catenary import WIRES, update_steps
 from pancat.coupling.wind_coupling import WindCoupling
+from pancat.kernels import contact as ck
 from pancat.kernels import kernel_path
 from pancat.kernels import wind_loads as kern
 
@@ -158,8 +159,26 @@ class EnsembleWind:
             self._w_uniform = np.array([tb._uniform for tb in tabs])
             self._w_out = np.empty((len(tabs), *shapes.pop()))
             self._w_active = np.ones(len(tabs), dtype=bool)
+            self._bind_wrenches(tabs)
         else:  # pantographs with different loaded bodies: one table at a time
             self._w_tables = None
+
+    def _bind_wrenches(self, tabs: list[Any]) -> None:
+        """The pantographs' wrench buffers for `kern.pantograph_wrenches` (one call for
+        every table: rows, external wrench, `sync_wrenches`), or None when a table's
+        rows are not (r, 6) wrenches."""
+        self._w_bind: tuple[np.ndarray, ...] | None = None
+        if self._w_out.shape[2] != 6:
+            return
+        pantos = [tb.panto for tb in tabs]
+        self._w_bodies = np.array([tb.body_ids for tb in tabs], dtype=np.int64)
+        self._w_keep = [(p.ext_wrench, p.inertial_wrench, p.data.xfrc_applied,
+                         p._strip_sum, p._contact) for p in pantos]  # kept alive
+        ptr = np.array([[ck.address(a) for a in arrays] for arrays in self._w_keep],
+                       dtype=np.int64)
+        strip = np.array([p.strip_id for p in pantos], dtype=np.int64)
+        nbody = np.array([p.model.nbody for p in pantos], dtype=np.int64)
+        self._w_bind = (self._w_bodies, ptr, strip, nbody)
 
     def _stack_seen(self) -> None:
         rows, times, self._seen_index = [], [], []
@@ -252,6 +271,13 @@ class EnsembleWind:
         if not self._posed:
             self._pose_tables()
         if not self._tables:
+            return
+        if (self._w_tables is not None and self.path == "kernel" and xfrc is None and sync
+                and self._w_bind is not None):
+            # rows, external wrenches and sync_wrenches of every pantograph in one call
+            kern.pantograph_wrenches(t_s, self._w_active, self._w_t0, self._w_step,
+                                     self._w_nt, self._w_times, self._w_uniform,
+                                     self._w_tables, self._w_out, *self._w_bind)
             return
         if self._w_tables is not None and self.path == "kernel":
             kern.table_rows(t_s, self._w_active, self._w_t0, self._w_step, self._w_nt,

@@ -14,7 +14,10 @@ inactive members are left as they are):
   integrators that take nodal loads and for checks);
 - `table_rows`: rows of per-member tables linear in time (the pantographs' aerodynamic
   wrenches, `PantographWind.apply`'s arithmetic), and `interp_rows` (np.interp's
-  arithmetic, for the wind seen by each pantograph).
+  arithmetic, for the wind seen by each pantograph);
+- `pantograph_wrenches`: `table_rows` written into each pantograph's external wrench
+  rows and its `xfrc_applied` synchronised (`Pantograph.sync_wrenches`'s arithmetic):
+  the wind of every pantograph of an ensemble in one call.
 
 Fields of different members are stacked, padded to the longest (`n_t` per member says how
 many samples are real). No member's result depends on another's (no reduction across
@@ -28,6 +31,7 @@ import math
 import numpy as np
 
 from pancat.kernels import njit
+from pancat.kernels.contact import mj_view
 
 
 @njit
@@ -213,3 +217,45 @@ def wire_loads_columns(active, wind_y, wind_z, v_lat, rows_lat, v_vert, rows_ver
             q_vert[base + n, col] = fz
             if lateral:
                 q_lat[base + n, col] = fy
+
+
+# columns of `pantograph_wrenches`' address table (one row per table m)
+PW_EXT, PW_INERTIAL, PW_XFRC, PW_STRIP_SUM, PW_CONTACT, N_PW = 0, 1, 2, 3, 4, 5
+
+
+@njit
+def pantograph_wrenches(t_s, active, t0, step, n_t, times, uniform, tables, out, body_ids,
+                        ptr, strip, nbody):  # pragma: no cover
+    """The tables' rows at t_s [s] (`table_rows`, into out) as each pantograph's external
+    wrench rows, then its `xfrc_applied` = external + inertial, the strip's non-contact
+    sum kept and the contact wrench added (as `Pantograph.sync_wrenches`).
+
+    Args:
+        as `table_rows` for t_s .. out; body_ids: (M, r) body of each table row;
+        ptr: (M, N_PW) addresses (`pancat.kernels.contact.address`) of each pantograph's
+            ext_wrench, inertial_wrench, xfrc_applied (nbody, 6) and strip sum and contact
+            wrench (6,); strip, nbody: (M,) its strip body and body count.
+    """
+    table_rows(t_s, active, t0, step, n_t, times, uniform, tables, out)
+    for m in range(tables.shape[0]):
+        if not active[m]:
+            continue
+        nb = nbody[m]
+        ext = mj_view(ptr[m, PW_EXT], nb, 6)
+        ine = mj_view(ptr[m, PW_INERTIAL], nb, 6)
+        xf = mj_view(ptr[m, PW_XFRC], nb, 6)
+        ss = mj_view(ptr[m, PW_STRIP_SUM], 1, 6)
+        ct = mj_view(ptr[m, PW_CONTACT], 1, 6)
+        for r in range(body_ids.shape[1]):
+            b = body_ids[m, r]
+            for c in range(6):
+                ext[b, c] = out[m, r, c]
+        for b in range(nb):
+            for c in range(6):
+                xf[b, c] = ext[b, c] + ine[b, c]
+        s = strip[m]
+        for c in range(6):
+            ss[0, c] = xf[s, c]
+        for c in range(6):
+            xf[s, c] = ss[0, c] + ct[0, c]
+
