@@ -74,7 +74,8 @@ class KernelPlane:
         # member-by-member kernel runs at one-member speed at any ensemble size
         self.u, self.v, self.a = (np.zeros((n + 1, N), order="F") for _ in range(3))
         self.f, self.fp = (np.zeros((n + 1, N), order="F") for _ in range(2))
-        self.y, self.w = (np.zeros((n + 1, 1)) for _ in range(2))  # work of one column
+        # work of two columns (two members share the substitutions' passes)
+        self.y, self.w = (np.zeros((n + 1, 2), order="F") for _ in range(2))
         self.f_const = np.zeros((0, 0))  # constant nodal load per column, or none
         self.f0_all = np.zeros((N, 0))   # dropper preloads per column (readouts)
         self._point_buffers(N, 4 * MAX_POINT_LOADS)

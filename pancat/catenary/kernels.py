@@ -22,9 +22,13 @@ nothing else to do) ends the kernel. The substitutions and the update flush |x| 
 to 0 in every step (the solve's decaying tail would otherwise run through subnormal floats,
 ~100 cycles each; the reference path flushes the state every ``flush_interval`` steps).
 
-Per member, the arithmetic is the same whatever N and m are (every member runs the same
-one-member code; no fastmath, no FMA contraction), so a member of an ensemble equals its
-single run bit for bit.
+In an ensemble, members go through the substitutions two at a time
+(`_forward_recurrence5_pair`, `_backward_recurrence5_pair`): each row's factor entries
+are loaded once for both, and the two dependent chains interleave, so the multiply and
+subtract of one member's row fill the other's wait; every other pass runs per member.
+Per member, the arithmetic is the same whatever N and m are (each member's rows take the
+same operations in the same order; no fastmath, no FMA contraction), so a member of an
+ensemble equals its single run bit for bit.
 """
 
 from __future__ import annotations
@@ -76,11 +80,22 @@ def _restore_point_loads(f, pl_dof, pl_cnt, pl_save, m):
 def _forward_one(lf, md, dinv, c, hht, u, v, a, f, fp, y, w):
     """Forward sweep of one member, 1-D contiguous arrays (same arithmetic as the rows).
 
-    The row-local part (history, mass product by diagonals, load, scaling by ``dinv`` =
-    1 / L_ii) runs as passes over the DOFs that vectorise; only the substitution pass
-    carries the recurrence. Per entry the mass
-    product adds m0 w_i, the lower diagonals d = 1..kd, then the upper ones, as the rows.
+    The row-local part (`_forward_rows`: history, mass product by diagonals, load, scaling
+    by ``dinv`` = 1 / L_ii) runs as passes over the DOFs that vectorise; only the
+    substitution pass carries the recurrence.
     """
+    _forward_rows(lf, md, dinv, c, hht, u, v, a, f, fp, y, w)
+    if lf.shape[1] == 6:
+        _forward_recurrence5(lf, y)
+    else:
+        _forward_recurrence(lf, y)
+
+
+@njit
+def _forward_rows(lf, md, dinv, c, hht, u, v, a, f, fp, y, w):
+    """The row-local part of the forward sweep of one member into y (1-D contiguous):
+    per entry the mass product adds m0 w_i, the lower diagonals d = 1..kd, then the upper
+    ones, as the rows."""
     n, kd1 = lf.shape
     kd = kd1 - 1
     al = c[C_AL]
@@ -111,9 +126,13 @@ def _forward_one(lf, md, dinv, c, hht, u, v, a, f, fp, y, w):
     else:
         for i in range(n):
             y[i] = (f[i] + y[i]) * dinv[i]
-    if kd == 5:
-        _forward_recurrence5(lf, y)
-        return
+
+
+@njit
+def _forward_recurrence(lf, y):
+    """y_i -= sum_d lf[i, d] y_{i-d}, any half-bandwidth."""
+    n, kd1 = lf.shape
+    kd = kd1 - 1
     for i in range(n):
         dlo = min(kd, i)
         t = y[i]
@@ -183,6 +202,85 @@ def _forward_recurrence5(lf, y):
         y5, y4, y3, y2, y1 = y4, y3, y2, y1, t
 
 
+@njit(inline="always")  # no call (and no array refcounting) per row
+def _pair_row(lr, ya, yb, i, a5, a4, a3, a2, a1, b5, b4, b3, b2, b1):
+    """Row i of two members' substitutions with the factor row lr[i] (kd = 5), the last
+    five values of each chain given (a, b: 5 = farthest): the new values, also stored."""
+    l5, l4, l3, l2, l1 = lr[i, 5], lr[i, 4], lr[i, 3], lr[i, 2], lr[i, 1]
+    t = ya[i]
+    r = yb[i]
+    t = t - l5 * a5
+    r = r - l5 * b5
+    t = t - l4 * a4
+    r = r - l4 * b4
+    t = t - l3 * a3
+    r = r - l3 * b3
+    t = t - l2 * a2
+    r = r - l2 * b2
+    t = t - l1 * a1
+    r = r - l1 * b1
+    if abs(t) < GUARD:  # no subnormal tail in the solve
+        t = 0.0
+    if abs(r) < GUARD:
+        r = 0.0
+    ya[i] = t
+    yb[i] = r
+    return t, r
+
+
+@njit
+def _forward_recurrence5_pair(lf, ya, yb):
+    """`_forward_recurrence5` of two members at once: each row's factor entries loaded
+    once, the two dependent chains interleaved (each member's arithmetic unchanged)."""
+    n = lf.shape[0]
+    if n <= 10:
+        _forward_recurrence5(lf, ya)
+        _forward_recurrence5(lf, yb)
+        return
+    for i in range(5):
+        t, r = ya[i], yb[i]
+        for d in range(i, 0, -1):
+            t = t - lf[i, d] * ya[i - d]
+            r = r - lf[i, d] * yb[i - d]
+        if abs(t) < GUARD:  # no subnormal tail in the solve
+            t = 0.0
+        if abs(r) < GUARD:
+            r = 0.0
+        ya[i], yb[i] = t, r
+    a1, a2, a3, a4, a5 = ya[4], ya[3], ya[2], ya[1], ya[0]
+    b1, b2, b3, b4, b5 = yb[4], yb[3], yb[2], yb[1], yb[0]
+    for i in range(5, n):
+        t, r = _pair_row(lf, ya, yb, i, a5, a4, a3, a2, a1, b5, b4, b3, b2, b1)
+        a5, a4, a3, a2, a1 = a4, a3, a2, a1, t
+        b5, b4, b3, b2, b1 = b4, b3, b2, b1, r
+
+
+@njit
+def _backward_recurrence5_pair(lb, ya, yb):
+    """`_backward_recurrence5` of two members at once (as `_forward_recurrence5_pair`)."""
+    n = lb.shape[0]
+    if n <= 10:
+        _backward_recurrence5(lb, ya)
+        _backward_recurrence5(lb, yb)
+        return
+    for i in range(n - 1, n - 6, -1):
+        t, r = ya[i], yb[i]
+        for d in range(n - 1 - i, 0, -1):
+            t = t - lb[i, d] * ya[i + d]
+            r = r - lb[i, d] * yb[i + d]
+        if abs(t) < GUARD:  # no subnormal tail in the solve
+            t = 0.0
+        if abs(r) < GUARD:
+            r = 0.0
+        ya[i], yb[i] = t, r
+    a1, a2, a3, a4, a5 = ya[n - 5], ya[n - 4], ya[n - 3], ya[n - 2], ya[n - 1]
+    b1, b2, b3, b4, b5 = yb[n - 5], yb[n - 4], yb[n - 3], yb[n - 2], yb[n - 1]
+    for j in range(n - 5):
+        t, r = _pair_row(lb, ya, yb, n - 6 - j, a5, a4, a3, a2, a1, b5, b4, b3, b2, b1)
+        a5, a4, a3, a2, a1 = a4, a3, a2, a1, t
+        b5, b4, b3, b2, b1 = b4, b3, b2, b1, r
+
+
 @njit
 def _backward_recurrence5(lb, y):
     """y_i -= sum_{d=5..1} lb[i, d] y_{i+d} from the last row up (kd = 5)."""
@@ -213,25 +311,39 @@ def _backward_recurrence5(lb, y):
 @njit
 def _backward_one(lb, dinv, c, u, v, a, y):
     """Backward sweep and state update of one member, 1-D contiguous arrays."""
+    n = lb.shape[0]
+    for i in range(n):
+        y[i] = y[i] * dinv[i]
+    if lb.shape[1] == 6:
+        _backward_recurrence5(lb, y)
+    else:
+        _backward_recurrence(lb, y)
+    _update(n, c, u, v, a, y)
+
+
+@njit
+def _backward_recurrence(lb, y):
+    """y_i -= sum_d lb[i, d] y_{i+d} from the last row up, any half-bandwidth."""
     n, kd1 = lb.shape
     kd = kd1 - 1
+    for i in range(n - 1, -1, -1):
+        dhi = min(kd, n - 1 - i)
+        t = y[i]
+        for d in range(dhi, 0, -1):
+            t = t - lb[i, d] * y[i + d]
+        if abs(t) < GUARD:  # no subnormal tail in the solve
+            t = 0.0
+        y[i] = t
+
+
+@njit
+def _update(n, c, u, v, a, y):
+    """New acceleration, displacement and velocity of rows 0..n-1 of one member from the
+    solution y."""
     a0 = c[C_A0]
     ca0, ca1, ca2 = c[C_A], c[C_A + 1], c[C_A + 2]
     cu0, cu1, cun = c[C_U], c[C_U + 1], c[C_U + 2]
     cvo, cvn = c[C_V], c[C_V + 1]
-    for i in range(n):
-        y[i] = y[i] * dinv[i]
-    if kd == 5:
-        _backward_recurrence5(lb, y)
-    else:
-        for i in range(n - 1, -1, -1):
-            dhi = min(kd, n - 1 - i)
-            t = y[i]
-            for d in range(dhi, 0, -1):
-                t = t - lb[i, d] * y[i + d]
-            if abs(t) < GUARD:  # no subnormal tail in the solve
-                t = 0.0
-            y[i] = t
     for i in range(n):
         t = y[i]
         ui, vi, ai = u[i], v[i], a[i]
@@ -296,7 +408,7 @@ def fe_step(lf, lb, dinv, md, c, u, v, a, f, fp, y, w, pl_dof, pl_val, pl_cnt, p
             (n+1, N) (point loads are added and removed in place); fp: HHT load of the
             previous step (n+1, N); all five member-major (Fortran order, N > 1: each
             member's column contiguous, so every member runs the one-member code at its
-            speed); y, w: contiguous work of one column, (n+1, 1).
+            speed); y, w: work of two columns, (n+1, 2), Fortran order.
         pl_dof, pl_val, pl_cnt, pl_save: point loads per column (free DOF, value [N]),
             (N, L), (N, L), (N,), work (N, L).
         m: columns to run.
@@ -313,17 +425,34 @@ def fe_step(lf, lb, dinv, md, c, u, v, a, f, fp, y, w, pl_dof, pl_val, pl_cnt, p
     _add_point_loads(f, pl_dof, pl_val, pl_cnt, pl_save, m)
     if m == 1 and u.shape[1] == 1:  # one member: contiguous 1-D views
         r = u.shape[0]
-        u1, v1, a1, y1 = u.reshape(r), v.reshape(r), a.reshape(r), y.reshape(r)
+        u1, v1, a1 = u.reshape(r), v.reshape(r), a.reshape(r)
+        y1 = y[:, 0]
         _forward_one(lf, md, dinv, c, hht, u1, v1, a1, f.reshape(r), fp.reshape(r), y1,
-                     w.reshape(r))
+                     w[:, 0])
         _backward_one(lb, dinv, c, u1, v1, a1, y1)
-    else:  # member by member: the one-member code on contiguous columns
-        r = u.shape[0]
-        y1, w1 = y.reshape(r), w.reshape(r)
-        for k in range(m):
+    else:  # member by member (the one-member code), two at a time in the substitutions
+        n = lf.shape[0]
+        ya, yb, wa, wb = y[:, 0], y[:, 1], w[:, 0], w[:, 1]
+        k = 0
+        while k + 1 < m and lf.shape[1] == 6:
+            _forward_rows(lf, md, dinv, c, hht, u[:, k], v[:, k], a[:, k], f[:, k],
+                          fp[:, k], ya, wa)
+            _forward_rows(lf, md, dinv, c, hht, u[:, k + 1], v[:, k + 1], a[:, k + 1],
+                          f[:, k + 1], fp[:, k + 1], yb, wb)
+            _forward_recurrence5_pair(lf, ya, yb)
+            for i in range(n):
+                ya[i] = ya[i] * dinv[i]
+            for i in range(n):
+                yb[i] = yb[i] * dinv[i]
+            _backward_recurrence5_pair(lb, ya, yb)
+            _update(n, c, u[:, k], v[:, k], a[:, k], ya)
+            _update(n, c, u[:, k + 1], v[:, k + 1], a[:, k + 1], yb)
+            k += 2
+        while k < m:
             uk, vk, ak = u[:, k], v[:, k], a[:, k]
-            _forward_one(lf, md, dinv, c, hht, uk, vk, ak, f[:, k], fp[:, k], y1, w1)
-            _backward_one(lb, dinv, c, uk, vk, ak, y1)
+            _forward_one(lf, md, dinv, c, hht, uk, vk, ak, f[:, k], fp[:, k], ya, wa)
+            _backward_one(lb, dinv, c, uk, vk, ak, ya)
+            k += 1
     _restore_point_loads(f, pl_dof, pl_cnt, pl_save, m)
     return _taut_test(c, u, v, mdof, cdof, k_d, f0, slack, q, flags, m)
 
