@@ -43,7 +43,7 @@ import mujoco
 import numpy as np
 
 from pancat.errors import InputError
-from pancat.pantograph.uplift import generalised_uplift
+from pancat.pantograph.uplift import generalised_uplift, raising_direction
 from wind.errors import WindInputError
 from wind.force_files import TABLE4_FILES, read_force_file, refine
 
@@ -207,9 +207,10 @@ def uplift_coefficients(panto: Pantograph, bodies: Sequence[str], points: np.nda
     """
     eye = np.eye(3)
     zero = np.zeros(3)
-    a = np.array([[generalised_uplift(panto, [(b, eye[k], zero, p)]) for k in range(3)]
+    v = raising_direction(panto)  # one state: one raising direction for all
+    a = np.array([[generalised_uplift(panto, [(b, eye[k], zero, p)], v) for k in range(3)]
                   for b, p in zip(bodies, points, strict=True)])
-    b_ = np.array([[generalised_uplift(panto, [(b, zero, eye[k], p)]) for k in range(3)]
+    b_ = np.array([[generalised_uplift(panto, [(b, zero, eye[k], p)], v) for k in range(3)]
                    for b, p in zip(bodies, points, strict=True)])
     return a, b_
 

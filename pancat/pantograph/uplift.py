@@ -61,15 +61,18 @@ def strip_rate(panto: Pantograph, v: np.ndarray) -> float:
     return float(jz[2] @ v)
 
 
-def generalised_uplift(panto: Pantograph, wrenches: Iterable[Wrench]) -> float:
+def generalised_uplift(panto: Pantograph, wrenches: Iterable[Wrench],
+                       direction: np.ndarray | None = None) -> float:
     """Static uplift S [N] at the strip of body wrenches (train frame).
 
     Args:
         wrenches: iterable of (body name, force [N] (3,), torque [N m] (3,), point [m] (3,)
             or None for the body's CoM).
+        direction: `raising_direction(panto)` of the current state if known (the same
+            result, without computing it again), or None.
     """
     m, d = panto.model, panto.data
-    v = raising_direction(panto)
+    v = raising_direction(panto) if direction is None else direction
     jp, jr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
     work = 0.0
     for body, force, torque, point in wrenches:
