@@ -34,7 +34,7 @@ from pancat.catenary import assembly as asm
 from pancat.catenary import kernels as kn
 from pancat.catenary.droppers import _MAX_ACTIVE_SET_ITER, SlackDroppers
 from pancat.catenary.equilibrium import StaticState
-from pancat.catenary.loads import WireStencil
+from pancat.catenary.loads import model_stencil
 from pancat.catenary.member import MemberView
 from pancat.catenary.model import CatenaryModel, PlaneModel
 from pancat.catenary.reference import MAX_POINT_LOADS, WIRES, ReferenceIntegrator
@@ -274,13 +274,11 @@ class EnsembleIntegrator:
             self._dist[name] = [indptr, indices, data, q, False]  # last: dirty
             self._dist_rows[name] = kn.padded_rows(indptr, indices, data)
         self._dirty: set[str] = set()  # planes whose distributed loads changed
-        x = self.wire_x
         self.stencils = {}
         self._elem_dofs = {}
         for name in self.planes:
-            p = self._plane_models[name]
             for w in (0, 1):
-                s = WireStencil(x, p.free_of_full, p.design_full, w)
+                s = model_stencil(self.model, name, w)
                 self.stencils[(name, w)] = s
                 self._elem_dofs[(name, w)] = np.array(s.dofs, dtype=np.int64)
 
@@ -288,8 +286,7 @@ class EnsembleIntegrator:
         model = self.model
         x = self.wire_x
         self._read: dict[str, tuple[np.ndarray, np.ndarray, KernelPlane | None]] = {}
-        lat = WireStencil(x, np.full(model.lateral_design_full.size, -1),
-                          model.lateral_design_full, 0)
+        lat = model_stencil(model, "lateral_design", 0)
         self._lateral_stencil = lat
         for name in ("vertical", "lateral"):
             if name in self.planes:

@@ -19,7 +19,7 @@ import numpy as np
 from pancat.catenary import assembly as asm
 from pancat.catenary.banded import BandedCholesky
 from pancat.catenary.droppers import SlackDroppers
-from pancat.catenary.loads import WireStencil
+from pancat.catenary.loads import model_stencil
 from pancat.catenary.model import CatenaryModel
 
 _WIRE = {"contact": asm.CONTACT, "messenger": asm.MESSENGER}
@@ -67,9 +67,8 @@ class StaticSolver:
             self.slack = SlackDroppers(self.factors["vertical"], self.mdof, self.cdof,
                                        model.design.dropper_force_N,
                                        model.dropper_stiffness_N_per_m, 1.0)
-        x = model.geometry.station_x
-        self.stencils = {(name, w): WireStencil(x, p.free_of_full, p.design_full, w)
-                         for name, p in self._planes().items() for w in (0, 1)}
+        self.stencils = {(name, w): model_stencil(model, name, w)
+                         for name in self._planes() for w in (0, 1)}
 
     def _planes(self) -> dict[str, Any]:
         m = self.model

@@ -41,7 +41,7 @@ from pancat.catenary import assembly as asm
 from pancat.catenary.banded import BandedCholesky
 from pancat.catenary.droppers import SlackDroppers
 from pancat.catenary.equilibrium import StaticState
-from pancat.catenary.loads import DistributedLoad, WireStencil
+from pancat.catenary.loads import DistributedLoad, model_stencil
 from pancat.catenary.model import CatenaryModel
 from pancat.catenary.stepper import PlaneStepper
 from pancat.catenary.wireview import WireView
@@ -92,11 +92,9 @@ class ReferenceIntegrator(WireView):
             for name, st in self.steppers.items():
                 np.copyto(st.f_prev, self.planes[name].stiffness @ st.u)
         self._init_slack(slack_droppers, static)
-        x = model.geometry.station_x
-        self.stencils = {(name, w): WireStencil(x, p.free_of_full, p.design_full, w)
-                         for name, p in self.planes.items() for w in (0, 1)}
-        self._lateral_design = {w: WireStencil(x, np.full(model.lateral_design_full.size, -1),
-                                               model.lateral_design_full, w) for w in (0, 1)}
+        self.stencils = {(name, w): model_stencil(model, name, w)
+                         for name in self.planes for w in (0, 1)}
+        self._lateral_design = {w: model_stencil(model, "lateral_design", w) for w in (0, 1)}
         self.distributed = {name: DistributedLoad(p.load_matrix, self.steppers[name].f_ext)
                             for name, p in self.planes.items()}
         self._pl = {name: ([0] * 4 * MAX_POINT_LOADS, [0.0] * 4 * MAX_POINT_LOADS, [0])

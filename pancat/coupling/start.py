@@ -36,7 +36,7 @@ import numpy as np
 
 from pancat.catenary import StaticSolver, StaticState
 from pancat.catenary.assembly import CONTACT
-from pancat.catenary.loads import WireStencil
+from pancat.catenary.loads import model_stencil
 from pancat.coupling.contact_geometry import strip_contact_point
 from pancat.coupling.cosim import CoupledPantograph
 from pancat.coupling.ensemble_loop import law_parameters
@@ -326,9 +326,7 @@ def static_wire_y(solver: StaticSolver, state: StaticState, x: float) -> float:
 
 def design_wire_y(model: CatenaryModel, x: float) -> float:
     """Lateral position of the contact wire [m] at x [m] in the design state (stagger)."""
-    design = model.lateral_design_full
-    return WireStencil(model.geometry.station_x, np.full(design.size, -1), design,
-                       CONTACT).evaluate(x, None, None)[0]
+    return model_stencil(model, "lateral_design", CONTACT).evaluate(x, None, None)[0]
 
 
 def _equilibrium(solver: StaticSolver, law: ContactLaw, pantographs: list[CoupledPantograph],
