@@ -32,13 +32,13 @@ from __future__ import annotations
 
 import math
 import sys
-import weakref
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
-from pancat.kernels import NUMBA_AVAILABLE, njit, record_failure
+from pancat.kernels import njit, record_failure
+from pancat.kernels.table import address, mj_view
 
 ST_RUNNING, ST_WIRE, ST_STRIP, ST_FORCE, ST_PARALLEL, ST_DEWIRED = 0, 1, 2, 3, 4, 5
 LAW_LINEAR, LAW_HERTZ = 0, 1
@@ -61,7 +61,6 @@ SP_FAIL_T, SP_FAIL_X, SP_FAIL_VALUE, SP_FAIL_P, SP_DEW_T, SP_DEW_X, SP_DEW_P, SP
     range(8)
 N_STOPS = 8
 
-_ARRAYS: weakref.WeakValueDictionary = weakref.WeakValueDictionary()
 
 
 def compiled_or_python(kernel: Callable[..., Any], *args: Any,
@@ -86,41 +85,6 @@ def compiled_or_python(kernel: Callable[..., Any], *args: Any,
         return py, py(*args)
 
 
-def address(array: np.ndarray) -> int:
-    """Address of a C-contiguous float64 array for `mj_view` (kept for the Python path)."""
-    if array.dtype != np.float64 or not array.flags.c_contiguous:
-        raise ValueError("kernel arrays must be C-contiguous float64")
-    addr = int(array.ctypes.data)
-    _ARRAYS[addr] = array
-    return addr
-
-
-def mj_view(addr, rows, cols):
-    """The (rows, cols) float64 array at `addr` (registered by `address`)."""
-    return _ARRAYS[int(addr)].reshape(rows, cols)
-
-
-if NUMBA_AVAILABLE:  # pragma: no branch
-    import numba
-    from numba import types
-    from numba.extending import intrinsic, overload
-
-    @intrinsic
-    def _f64_pointer(typingctx, addr):
-        sig = types.CPointer(types.float64)(types.int64)
-
-        def codegen(context, builder, signature, args):
-            return builder.inttoptr(args[0],
-                                    context.get_value_type(types.CPointer(types.float64)))
-
-        return sig, codegen
-
-    @overload(mj_view)
-    def _mj_view_compiled(addr, rows, cols):
-        def impl(addr, rows, cols):
-            return numba.carray(_f64_pointer(addr), (rows, cols))
-
-        return impl
 # columns of the per-member parameter table `params` (one row per k)
 PAR_LAW, PAR_K, PAR_C, PAR_EXP, PAR_ZLOW, PAR_ZHIGH, PAR_FMAX = range(7)
 N_PARAMS = 7

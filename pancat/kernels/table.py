@@ -76,43 +76,36 @@ class ArrayTable:
             a is b for a, b in zip(arrays, self.arrays, strict=True))
 
 
-def _python_view(tab: Any, i: int) -> np.ndarray:
-    return _REGISTRY[int(tab[i, T_ADDR])]
+def address(array: np.ndarray) -> int:
+    """Address of a C-contiguous float64 array for `mj_view` (registered for the Python
+    path; the caller keeps the array alive)."""
+    if array.dtype != np.float64 or not array.flags.c_contiguous:
+        raise ValueError("kernel arrays must be C-contiguous float64")
+    addr = int(array.ctypes.data)
+    _REGISTRY[addr] = array
+    return addr
 
 
-def f64_1(tab: Any, i: int) -> np.ndarray:
-    """Slot i as a 1-D float64 array."""
-    return _python_view(tab, i)
+def mj_view(addr: Any, rows: Any, cols: Any) -> np.ndarray:
+    """The (rows, cols) float64 array at `addr` (registered by `address`)."""
+    return _REGISTRY[int(addr)].reshape(rows, cols)
 
 
-def f64_2(tab: Any, i: int) -> np.ndarray:
-    """Slot i as a 2-D C-ordered float64 array."""
-    return _python_view(tab, i)
+# (name, kind, ndim) of the slot views: `name(tab, i)` is slot i of a table
+_VIEWS = (("f64_1", "f64", 1), ("f64_2", "f64", 2), ("f64_2f", "f64F", 2),
+          ("f64_3", "f64", 3), ("i64_1", "i64", 1), ("i64_2", "i64", 2), ("b1_1", "b1", 1))
 
 
-def f64_2f(tab: Any, i: int) -> np.ndarray:
-    """Slot i as a 2-D Fortran-ordered float64 array."""
-    return _python_view(tab, i)
+def _slot_view(name: str, kind: str, ndim: int) -> Any:
+    def view(tab: Any, i: int) -> np.ndarray:
+        return _REGISTRY[int(tab[i, T_ADDR])]
+
+    view.__name__ = view.__qualname__ = name
+    view.__doc__ = f"Slot i of a table as a {ndim}-D {kind} array."
+    return view
 
 
-def f64_3(tab: Any, i: int) -> np.ndarray:
-    """Slot i as a 3-D C-ordered float64 array."""
-    return _python_view(tab, i)
-
-
-def i64_1(tab: Any, i: int) -> np.ndarray:
-    """Slot i as a 1-D int64 array."""
-    return _python_view(tab, i)
-
-
-def i64_2(tab: Any, i: int) -> np.ndarray:
-    """Slot i as a 2-D C-ordered int64 array."""
-    return _python_view(tab, i)
-
-
-def b1_1(tab: Any, i: int) -> np.ndarray:
-    """Slot i as a 1-D bool array."""
-    return _python_view(tab, i)
+f64_1, f64_2, f64_2f, f64_3, i64_1, i64_2, b1_1 = (_slot_view(*v) for v in _VIEWS)
 
 
 if NUMBA_AVAILABLE:  # pragma: no branch
@@ -133,35 +126,30 @@ if NUMBA_AVAILABLE:  # pragma: no branch
 
         return pointer
 
-    _f64p = _pointer_intrinsic(types.float64)
-    _i64p = _pointer_intrinsic(types.int64)
-    _b1p = _pointer_intrinsic(types.boolean)
+    _POINTERS = {"f64": _pointer_intrinsic(types.float64),
+                 "i64": _pointer_intrinsic(types.int64),
+                 "b1": _pointer_intrinsic(types.boolean)}
+    _f64p = _POINTERS["f64"]
 
-    @overload(f64_1)
-    def _f64_1(tab, i):  # type: ignore[no-untyped-def]  # numba compares signatures
-        return lambda tab, i: numba.carray(_f64p(tab[i, 0]), (tab[i, 1],))
+    @overload(mj_view)
+    def _mj_view_compiled(addr, rows, cols):  # type: ignore[no-untyped-def]
+        return lambda addr, rows, cols: numba.carray(_f64p(addr), (rows, cols))
 
-    @overload(f64_2)
-    def _f64_2(tab, i):  # type: ignore[no-untyped-def]  # numba compares signatures
-        return lambda tab, i: numba.carray(_f64p(tab[i, 0]), (tab[i, 1], tab[i, 2]))
+    def _compiled_view(kind: str, ndim: int) -> Any:
+        """The compiled form of a slot view: the array at the row's address and shape."""
+        ptr = _POINTERS[kind.rstrip("F")]
+        make = numba.farray if kind.endswith("F") else numba.carray
+        if ndim == 1:
+            return lambda tab, i: make(ptr(tab[i, 0]), (tab[i, 1],))
+        if ndim == 2:
+            return lambda tab, i: make(ptr(tab[i, 0]), (tab[i, 1], tab[i, 2]))
+        return lambda tab, i: make(ptr(tab[i, 0]), (tab[i, 1], tab[i, 2], tab[i, 3]))
 
-    @overload(f64_2f)
-    def _f64_2f(tab, i):  # type: ignore[no-untyped-def]  # numba compares signatures
-        return lambda tab, i: numba.farray(_f64p(tab[i, 0]), (tab[i, 1], tab[i, 2]))
+    def _typer(impl: Any) -> Any:
+        def typer(tab, i):  # type: ignore[no-untyped-def]  # numba compares signatures
+            return impl
 
-    @overload(f64_3)
-    def _f64_3(tab, i):  # type: ignore[no-untyped-def]  # numba compares signatures
-        return lambda tab, i: numba.carray(_f64p(tab[i, 0]),
-                                           (tab[i, 1], tab[i, 2], tab[i, 3]))
+        return typer
 
-    @overload(i64_1)
-    def _i64_1(tab, i):  # type: ignore[no-untyped-def]  # numba compares signatures
-        return lambda tab, i: numba.carray(_i64p(tab[i, 0]), (tab[i, 1],))
-
-    @overload(i64_2)
-    def _i64_2(tab, i):  # type: ignore[no-untyped-def]  # numba compares signatures
-        return lambda tab, i: numba.carray(_i64p(tab[i, 0]), (tab[i, 1], tab[i, 2]))
-
-    @overload(b1_1)
-    def _b1_1(tab, i):  # type: ignore[no-untyped-def]  # numba compares signatures
-        return lambda tab, i: numba.carray(_b1p(tab[i, 0]), (tab[i, 1],))
+    for _name, _kind, _ndim in _VIEWS:
+        overload(globals()[_name])(_typer(_compiled_view(_kind, _ndim)))
