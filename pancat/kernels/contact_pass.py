@@ -24,7 +24,7 @@ err[1] that of a point load (then nothing is guaranteed about the outputs).
 
 from __future__ import annotations
 
-from pancat.catenary.kernels import contact_readout, point_load_entries
+from pancat.catenary.kernels import contact_readout, gather_rows, point_load_entries
 from pancat.kernels import njit
 from pancat.kernels.contact import contact_apply
 from pancat.kernels.table import b1_1, f64_1, f64_2, f64_2f, f64_3, i64_1, i64_2
@@ -91,19 +91,11 @@ def contact_pass(tab, ints, t, i_rec):
     if bad >= 0:
         err[1] = bad
         return -1
-    rows, offset = i64_1(tab, S_ARM_ROWS), f64_1(tab, S_ARM_OFFSET)
+    # the supports: the steady arms' uplift (as `steady_arm_uplift`) less the static one
     arm_static, now = f64_2(tab, S_ARM_STATIC), f64_2(tab, S_SUPPORT_NOW)
-    u_v = f64_2f(tab, S_U_V)
-    add = offset.size > 0
-    for k in range(now.shape[0]):  # as gather_rows, then less the static uplift
-        col = slot[k]
-        for j in range(rows.size):
-            v = u_v[rows[j], col]
-            v = v + offset[j] if add else v
-            now[k, j] = v - arm_static[k, j]
+    gather_rows(f64_2f(tab, S_U_V), i64_1(tab, S_ARM_ROWS), slot, f64_1(tab, S_ARM_OFFSET),
+                now)
+    now -= arm_static
     if i_rec >= 0:
-        rec = f64_3(tab, S_SUPPORT_REC)
-        for k in range(now.shape[0]):
-            for j in range(rows.size):
-                rec[i_rec, k, j] = now[k, j]
+        f64_3(tab, S_SUPPORT_REC)[i_rec] = now
     return changed
