@@ -175,17 +175,36 @@ def _mass_product5(md, w, y):
         y[j] = _mass_row(md, w, j, n, 5)
 
 
-@njit
-def _forward_recurrence5(lf, y):
-    """y_i -= sum_{d=5..1} lf[i, d] y_{i-d}, the last five y kept in registers (kd = 5)."""
-    n = lf.shape[0]
-    for i in range(min(5, n)):
+@njit(inline="always")  # no call (and no array refcounting)
+def _forward_head5(lf, y):
+    """Rows 0..4 of `_forward_recurrence5` (fewer than five rows before them)."""
+    for i in range(min(5, lf.shape[0])):
         t = y[i]
         for d in range(i, 0, -1):
             t = t - lf[i, d] * y[i - d]
         if abs(t) < GUARD:  # no subnormal tail in the solve
             t = 0.0
         y[i] = t
+
+
+@njit(inline="always")  # no call (and no array refcounting)
+def _backward_head5(lb, y):
+    """Rows n-1..n-5 of `_backward_recurrence5` (fewer than five rows after them)."""
+    n = lb.shape[0]
+    for i in range(n - 1, max(n - 6, -1), -1):
+        t = y[i]
+        for d in range(n - 1 - i, 0, -1):
+            t = t - lb[i, d] * y[i + d]
+        if abs(t) < GUARD:  # no subnormal tail in the solve
+            t = 0.0
+        y[i] = t
+
+
+@njit
+def _forward_recurrence5(lf, y):
+    """y_i -= sum_{d=5..1} lf[i, d] y_{i-d}, the last five y kept in registers (kd = 5)."""
+    n = lf.shape[0]
+    _forward_head5(lf, y)
     if n <= 5:
         return
     y1, y2, y3, y4, y5 = y[4], y[3], y[2], y[1], y[0]
@@ -237,16 +256,8 @@ def _forward_recurrence5_pair(lf, ya, yb):
         _forward_recurrence5(lf, ya)
         _forward_recurrence5(lf, yb)
         return
-    for i in range(5):
-        t, r = ya[i], yb[i]
-        for d in range(i, 0, -1):
-            t = t - lf[i, d] * ya[i - d]
-            r = r - lf[i, d] * yb[i - d]
-        if abs(t) < GUARD:  # no subnormal tail in the solve
-            t = 0.0
-        if abs(r) < GUARD:
-            r = 0.0
-        ya[i], yb[i] = t, r
+    _forward_head5(lf, ya)
+    _forward_head5(lf, yb)
     a1, a2, a3, a4, a5 = ya[4], ya[3], ya[2], ya[1], ya[0]
     b1, b2, b3, b4, b5 = yb[4], yb[3], yb[2], yb[1], yb[0]
     for i in range(5, n):
@@ -263,16 +274,8 @@ def _backward_recurrence5_pair(lb, ya, yb):
         _backward_recurrence5(lb, ya)
         _backward_recurrence5(lb, yb)
         return
-    for i in range(n - 1, n - 6, -1):
-        t, r = ya[i], yb[i]
-        for d in range(n - 1 - i, 0, -1):
-            t = t - lb[i, d] * ya[i + d]
-            r = r - lb[i, d] * yb[i + d]
-        if abs(t) < GUARD:  # no subnormal tail in the solve
-            t = 0.0
-        if abs(r) < GUARD:
-            r = 0.0
-        ya[i], yb[i] = t, r
+    _backward_head5(lb, ya)
+    _backward_head5(lb, yb)
     a1, a2, a3, a4, a5 = ya[n - 5], ya[n - 4], ya[n - 3], ya[n - 2], ya[n - 1]
     b1, b2, b3, b4, b5 = yb[n - 5], yb[n - 4], yb[n - 3], yb[n - 2], yb[n - 1]
     for j in range(n - 5):
@@ -285,13 +288,7 @@ def _backward_recurrence5_pair(lb, ya, yb):
 def _backward_recurrence5(lb, y):
     """y_i -= sum_{d=5..1} lb[i, d] y_{i+d} from the last row up (kd = 5)."""
     n = lb.shape[0]
-    for i in range(n - 1, max(n - 6, -1), -1):
-        t = y[i]
-        for d in range(n - 1 - i, 0, -1):
-            t = t - lb[i, d] * y[i + d]
-        if abs(t) < GUARD:  # no subnormal tail in the solve
-            t = 0.0
-        y[i] = t
+    _backward_head5(lb, y)
     if n <= 5:
         return
     y1, y2, y3, y4, y5 = y[n - 5], y[n - 4], y[n - 3], y[n - 2], y[n - 1]
@@ -308,12 +305,18 @@ def _backward_recurrence5(lb, y):
         y5, y4, y3, y2, y1 = y4, y3, y2, y1, t
 
 
+@njit(inline="always")  # no call (and no array refcounting)
+def _scale(n, dinv, y):
+    """y_i *= 1 / L_ii for rows 0..n-1 (before the back substitution)."""
+    for i in range(n):
+        y[i] = y[i] * dinv[i]
+
+
 @njit
 def _backward_one(lb, dinv, c, u, v, a, y):
     """Backward sweep and state update of one member, 1-D contiguous arrays."""
     n = lb.shape[0]
-    for i in range(n):
-        y[i] = y[i] * dinv[i]
+    _scale(n, dinv, y)
     if lb.shape[1] == 6:
         _backward_recurrence5(lb, y)
     else:
@@ -440,10 +443,8 @@ def fe_step(lf, lb, dinv, md, c, u, v, a, f, fp, y, w, pl_dof, pl_val, pl_cnt, p
             _forward_rows(lf, md, dinv, c, hht, u[:, k + 1], v[:, k + 1], a[:, k + 1],
                           f[:, k + 1], fp[:, k + 1], yb, wb)
             _forward_recurrence5_pair(lf, ya, yb)
-            for i in range(n):
-                ya[i] = ya[i] * dinv[i]
-            for i in range(n):
-                yb[i] = yb[i] * dinv[i]
+            _scale(n, dinv, ya)
+            _scale(n, dinv, yb)
             _backward_recurrence5_pair(lb, ya, yb)
             _update(n, c, u[:, k], v[:, k], a[:, k], ya)
             _update(n, c, u[:, k + 1], v[:, k + 1], a[:, k + 1], yb)
