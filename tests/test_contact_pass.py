@@ -152,3 +152,25 @@ def test_the_pantographs_wind_in_one_call_gives_the_python_loops_bits(monkeypatc
 
     monkeypatch.setattr(EnsembleWind, "_bind_wrenches", python_loop)
     _identical(one_call, _run([sc], True, steps=400))
+
+
+def test_the_pass_binds_point_load_buffers_that_grew():
+    """Buffers reallocated mid-run (`ensure_point_capacity`) are bound again: the pass
+    goes on, with the bits of the separate calls."""
+    records = []
+    for fused in (True, False):
+        with pytest.MonkeyPatch.context() as mp:
+            mp.setattr(EnsembleLoop, "FUSED_CONTACT", fused)
+            loop = prepare_ensemble([_small(300.0)]).loop
+            loop.start_recording(301)
+            for i in range(300):
+                if i == 100:
+                    for kp in loop.catenary.kplanes.values():
+                        old = kp.pl_dof
+                        kp.ensure_point_capacity(64)  # new, larger buffers
+                        assert kp.pl_dof is not old
+                loop.step()
+            assert (loop._pass is not None) == fused
+            records.append((loop.store.rec.copy(), loop.catenary.kplanes["vertical"].u.copy()))
+    for x, y in zip(*records, strict=True):
+        assert np.array_equal(x, y, equal_nan=True)

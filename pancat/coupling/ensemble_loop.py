@@ -335,6 +335,9 @@ class EnsembleLoop:
                                      f"differs from the catenary dt {self.dt} s")
         self.step_index, self.time_s = 0, 0.0
         self.wind = wind
+        # a recorded step has wind to record (the ensemble's or a member's hooks')
+        self._wind_seen = wind is not None or any(
+            m.hooks is not None and m.hooks.wind_seen is not None for m in self.members)
         self.contact_path = kernel_path(path)
         if self.contact_path == "kernel" and not hasattr(ck.contact_apply, "py_func"):
             self.contact_path = "reference"  # numba missing: the decorator returned Python
@@ -521,9 +524,6 @@ class EnsembleLoop:
         a one-contact-wire `EnsembleIntegrator` (a loop that replaces the contact, as the
         overlap's, keeps the separate calls); its arrays bound in one table."""
         self._pass = None
-        # a recorded step has wind to record (the ensemble's or a member's hooks')
-        self._wind_seen = self.wind is not None or any(
-            m.hooks is not None and m.hooks.wind_seen is not None for m in self.members)
         cat = self.catenary
         arrays_of = getattr(type(cat), "contact_pass_arrays", None)
         if (not self.FUSED_CONTACT or arrays_of is None or self.contact_path != "kernel"
@@ -591,7 +591,9 @@ class EnsembleLoop:
         i_rec = -1
         if store is not None and i % self.record_interval == 0:
             i_rec = i // self.record_interval
-        if self._pass is not None and cat.contact_pass_current(self._pass_bound):
+        if self._pass is not None and not cat.contact_pass_current(self._pass_bound):
+            self._bind_pass()  # the point-load buffers grew: bind the new ones
+        if self._pass is not None:
             # read-out, contact, point loads and supports in one call (bit-identical)
             changed = self._pass(self._pass_tab.table, self._pass_ints, t, i_rec)
             if changed < 0:
