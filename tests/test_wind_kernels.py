@@ -1,6 +1,6 @@
 """The wind package's compiled kernels equal its NumPy reference: the moving point's
-OU-bridge series to roundoff (same draws, exact identities for the decay factors) and the
-field's section amplitudes bit for bit."""
+OU-bridge series to roundoff (same draws, exact identities for the decay factors, the line
+sum reassociated) and the field's section amplitudes to roundoff (polynomial phasors)."""
 
 from __future__ import annotations
 
@@ -57,14 +57,35 @@ def test_moving_point_kernel_non_uniform_times(monkeypatch):
         assert np.max(np.abs(k - r)) <= 1e-12 * np.std(r)
 
 
-def test_field_amplitudes_kernel_bit_identical(monkeypatch):
+def test_field_amplitudes_kernel_equals_reference(monkeypatch):
+    """The field's amplitudes: the compiled phasors and section recursion against NumPy's
+    cos, sin and the Python recursion, to roundoff (the recursion is a contraction, so
+    the phasors' 1e-16 stay 1e-16)."""
     x = _sections()
     rate = 10.0 * np.linspace(0.01, 20.0, 300) / 20.0
     monkeypatch.setattr(_kernels, "use_kernels", lambda: False)
     ref = correlated_amplitudes(x, rate, np.random.default_rng(5))
     monkeypatch.setattr(_kernels, "use_kernels", lambda: True)
     ker = correlated_amplitudes(x, rate, np.random.default_rng(5))
-    assert np.array_equal(ref, ker)
+    assert np.max(np.abs(ker - ref)) <= 4e-15
+    assert np.max(np.abs(np.abs(ker[0]) - 1.0)) <= 4e-16
+
+
+@pytest.mark.skipif(np.finfo(np.longdouble).precision < 18,
+                    reason="needs an extended-precision long double for the exact values")
+def test_unit_phasors_are_accurate_to_an_ulp():
+    """cos and sin of 2 pi r by the kernel against extended-precision values: within
+    one ulp of 1 over [0, 1), every octant and its edges included (NumPy's cos(2 pi r)
+    is off by up to three: it rounds the argument first)."""
+    rng = np.random.default_rng(11)
+    r = np.concatenate([rng.random(200_000), np.arange(17) / 16.0,
+                        np.nextafter(np.arange(1, 17) / 16.0, 0.0)])
+    r = r[r < 1.0]
+    out = np.empty(2 * r.size)
+    _kernels.unit_phasors(r, out)
+    turn = r.astype(np.longdouble) * (2 * np.longdouble("3.14159265358979323846264338327950288"))
+    assert np.max(np.abs(out[0::2] - np.cos(turn))) <= 2.3e-16
+    assert np.max(np.abs(out[1::2] - np.sin(turn))) <= 2.3e-16
 
 
 def test_pantograph_force_series_equals_per_sample():

@@ -16,8 +16,14 @@ exact identities that remove most transcendental calls:
   e2 = e2' + e_h + e2' e_h (e_h = expm1(-a h), h the step between the two points);
 - the total e = expm1(-a (d_left + d_right)) of a point of rank r > 0 is e2 of the
   point before it (d_left + d_right is the distance from that point to the section);
-- e_h is cached while the step between points stays the same (to 1e-12 of the position).
-So the series equals the reference to roundoff, not bit for bit.
+- e_h is cached while the step between points stays the same (to 1e-12 of the position);
+and its sum over the lines runs in vector lanes (reassociated). So the series equals the
+reference to roundoff, not bit for bit.
+
+`unit_phasors` gives the field's random phasors exp(i 2 pi r) by a polynomial sine and
+cosine that vectorise (the reference: NumPy's cos and sin of 2 pi r, ten times slower
+here); the two agree to roundoff (within 1e-15), the kernel being the closer to the exact
+values (its argument reduction is exact).
 """
 
 from __future__ import annotations
@@ -45,8 +51,9 @@ class _Kernel:
     """numba.njit(cache=True, nogil=True, error_model="numpy") of `func` at its first call;
     the plain function if numba does not import or compile (one line on stderr)."""
 
-    def __init__(self, func: Callable[..., Any]) -> None:
+    def __init__(self, func: Callable[..., Any], fastmath: frozenset[str] = frozenset()) -> None:
         self.py_func = func
+        self.fastmath = fastmath
         self._run: Callable[..., Any] | None = None
         self.__name__, self.__doc__ = func.__name__, func.__doc__
 
@@ -63,7 +70,8 @@ class _Kernel:
             # error_model="numpy": a float division by zero gives inf/nan instead of a
             # Python exception check, which also lets LLVM vectorise the loops
             compiled: Callable[..., Any] = numba.njit(
-                cache=_cache_writable(), nogil=True, error_model="numpy")(self.py_func)
+                cache=_cache_writable(), nogil=True, error_model="numpy",
+                fastmath=set(self.fastmath))(self.py_func)
             return compiled
         except Exception as exc:  # noqa: BLE001 - never crash on a numba problem
             print(f"wind: numba unavailable for {self.__name__} ({exc}); using Python",
@@ -76,12 +84,19 @@ def njit(func: Callable[..., Any]) -> Callable[..., Any]:
     return _Kernel(func) if NUMBA_AVAILABLE else func
 
 
+def njit_fastmath(*flags: str) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+    """`njit` with these LLVM fast-math flags (e.g. "reassoc": sums in vector lanes)."""
+    def decorate(func: Callable[..., Any]) -> Callable[..., Any]:
+        return _Kernel(func, frozenset(flags)) if NUMBA_AVAILABLE else func
+    return decorate
+
+
 def use_kernels() -> bool:
     """True when the compiled kernels should run (numba present, path not 'reference')."""
     return NUMBA_AVAILABLE and os.environ.get("PANCAT_COMPUTE_PATH", "auto") != "reference"
 
 
-@njit
+@njit_fastmath("reassoc")  # the line sum in vector lanes
 def bridge_group(xs: Any, zr_sec: Any, zi_sec: Any, rate: Any, amp: Any,  # pragma: no cover
                  omega: Any,
                  step_r: Any, step_i: Any, x: Any, t: Any, k: Any, rows: Any, innov: Any,
@@ -96,7 +111,9 @@ def bridge_group(xs: Any, zr_sec: Any, zi_sec: Any, rate: Any, amp: Any,  # prag
         omega: angular frequencies (n_f,) [rad/s]; step_r, step_i: exp(i omega dt) (n_f,).
         x, t: point positions and times (n,), x increasing; k: interval of each point.
         rows: row of each point in `innov` (the reference's draw order).
-        innov: unit innovations of the group, (n_group, 2 n_f) as (re, im) pairs.
+        innov: the group's uniform draws on [0, 1), (n_group, 2 n_f) as (re, im) pairs;
+            the innovation is (draw - 0.5) sqrt(6), as in
+            `wind.moving_point.unit_innovations` (scaled here: two passes fewer).
         uniform: constant time step (phasors advance by `step`, recomputed exactly every
             256 points and at the group's first point).
         out: (n,) written at lo..hi-1; e2buf: scratch (>= points per interval, n_f).
@@ -105,6 +122,7 @@ def bridge_group(xs: Any, zr_sec: Any, zi_sec: Any, rate: Any, amp: Any,  # prag
         pr, pi: the phasor exp(i omega t) carried from point to point, (n_f,) each.
     """
     n_f = rate.size
+    root6 = math.sqrt(6.0)
     zr, zi = np.empty(n_f), np.empty(n_f)
     wa, wb, ws = np.empty(n_f), np.empty(n_f), np.empty(n_f)
     e1v = np.empty(n_f)
@@ -156,8 +174,10 @@ def bridge_group(xs: Any, zr_sec: Any, zi_sec: Any, rate: Any, amp: Any,  # prag
                 wb[f] = (1.0 + e2) * q1 * inv
                 ws[f] = math.sqrt(q1 * q2 * inv)
             for f in range(n_f):
-                zr[f] = wa[f] * zr[f] + wb[f] * zr_sec[kk + 1, f] + ws[f] * innov[row, 2 * f]
-                zi[f] = wa[f] * zi[f] + wb[f] * zi_sec[kk + 1, f] + ws[f] * innov[row, 2 * f + 1]
+                xi_r = (innov[row, 2 * f] - 0.5) * root6
+                xi_i = (innov[row, 2 * f + 1] - 0.5) * root6
+                zr[f] = wa[f] * zr[f] + wb[f] * zr_sec[kk + 1, f] + ws[f] * xi_r
+                zi[f] = wa[f] * zi[f] + wb[f] * zi_sec[kk + 1, f] + ws[f] * xi_i
             if j == lo or not uniform or j % 256 == 0:
                 for f in range(n_f):
                     phase = t[j] * omega[f]
@@ -188,3 +208,36 @@ def markov_chain(z: Any, r_rows: Any, s_rows: Any, which: Any  # pragma: no cove
             a, b = z[kk, f], z[kk - 1, f]  # as NumPy: z *= s; z += r * z_prev
             z[kk, f] = complex(a.real * s_rows[w, f] + r_rows[w, f] * b.real,
                                a.imag * s_rows[w, f] + r_rows[w, f] * b.imag)
+
+
+_SIN_COEFFS = (1.58962301576546568060e-10, -2.50507477628578072866e-8,
+               2.75573136213857245213e-6, -1.98412698295895385996e-4,
+               8.33333333332211858878e-3, -1.66666666666666307295e-1)
+_COS_COEFFS = (-1.13585365213876817300e-11, 2.08757008419747316778e-9,
+               -2.75573141792967388112e-7, 2.48015872888517045348e-5,
+               -1.38888888888730564116e-3, 4.16666666666665929218e-2)
+"""Minimax polynomials of sin(x)/x - 1 and (cos(x) - 1 + x^2/2)/x^4 in x^2 on
+|x| <= pi/4 (S. L. Moshier's Cephes library, sin.c; about 1 ulp)."""
+
+
+@njit
+def unit_phasors(r: Any, out: Any) -> None:  # pragma: no cover - compiled
+    """out[2 i], out[2 i + 1] = cos(2 pi r_i), sin(2 pi r_i) for r (n,) in [0, 1).
+
+    The turn is reduced exactly, r = q/4 + f with q = round(4 r) and |f| <= 1/8 (f is
+    exact in floating point), then x = 2 pi f lies in [-pi/4, pi/4] and the quadrant q
+    swaps and signs the polynomial sine and cosine of x.
+    """
+    s0, s1, s2, s3, s4, s5 = _SIN_COEFFS
+    c0, c1, c2, c3, c4, c5 = _COS_COEFFS
+    for i in range(r.size):
+        q = math.floor(4.0 * r[i] + 0.5)
+        x = (r[i] - 0.25 * q) * (2.0 * math.pi)
+        z = x * x
+        sin_x = x + x * z * (((((s0 * z + s1) * z + s2) * z + s3) * z + s4) * z + s5)
+        cos_x = 1.0 - 0.5 * z + z * z * (((((c0 * z + c1) * z + c2) * z + c3) * z + c4) * z + c5)
+        odd = (q == 1.0) | (q == 3.0)
+        a = sin_x if odd else cos_x
+        b = cos_x if odd else sin_x
+        out[2 * i] = -a if (q == 1.0) | (q == 2.0) else a
+        out[2 * i + 1] = -b if (q == 2.0) | (q == 3.0) else b

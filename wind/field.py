@@ -137,15 +137,19 @@ def correlated_amplitudes(x_m: np.ndarray, decay_per_m: np.ndarray,
     Returns:
         Z [-], shape (n_sec, n_f), complex; |Z[0]| = 1.
     """
-    theta = rng.random((x_m.size, decay_per_m.size))
-    theta *= 2.0 * np.pi
-    z = np.empty(theta.shape, dtype=complex)  # exp(i theta), written by parts
-    np.cos(theta, out=z.real)
-    np.sin(theta, out=z.imag)
+    turns = rng.random((x_m.size, decay_per_m.size))
+    z = np.empty(turns.shape, dtype=complex)  # exp(i 2 pi turns)
+    compiled = _kernels.use_kernels()
+    if compiled:
+        _kernels.unit_phasors(turns.reshape(-1), z.reshape(-1).view(float))
+    else:  # written by parts
+        turns *= 2.0 * np.pi
+        np.cos(turns, out=z.real)
+        np.sin(turns, out=z.imag)
     steps = np.diff(x_m)
     distinct, which = np.unique(steps, return_inverse=True)  # spans repeat their layout
     ratios = [markov_ratio(decay_per_m, float(step)) for step in distinct]
-    if _kernels.use_kernels() and x_m.size > 1:
+    if compiled and x_m.size > 1:
         r_rows = np.array([r for r, _ in ratios])
         s_rows = np.array([s for _, s in ratios])
         _kernels.markov_chain(z, r_rows, s_rows, np.concatenate(([0], which)))

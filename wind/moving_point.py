@@ -167,7 +167,7 @@ def _moving_component_kernel(xs: np.ndarray, z_sec: np.ndarray, spec: ComponentS
         order = np.lexsort((np.arange(lo, hi), rank[lo:hi]))  # rank-major, as drawn
         rows[lo + order] = np.arange(hi - lo)
         innov = parts[: 2 * n_f * (hi - lo)].reshape(hi - lo, 2 * n_f)
-        unit_innovations(rng, innov.size // 2, out=innov.reshape(-1))
+        rng.random(out=innov.reshape(-1))  # the draws of unit_innovations, scaled in the kernel
         _kernels.bridge_group(xs, zr, zi, rate, spec.amplitudes_ms, omega, step_r, step_i,
                               x, t, k, rows, innov, lo, hi, uniform, out, e2buf, e_len,
                               len_row, ph_r, ph_i)
