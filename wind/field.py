@@ -10,7 +10,7 @@ series is
 where var_l is the integral of the target PSD over the bin of f_l (Gauss-Legendre), the
 lowest bin starting at 0 Hz: the synthesised variance is the target's integral up to the
 Nyquist frequency (0.35 % of sigma_u is lost above 50 Hz with the defaults). It is
-evaluated for all sections at once by one inverse real FFT over the synthesis period
+evaluated at every section by an inverse real FFT over the synthesis period
 1 / df, df <= `frequency_step_hz` (0.005 Hz by default): the spectrum, not the run
 length, sets the resolution; the run uses the first `duration_s` of the period.
 
@@ -161,17 +161,28 @@ def correlated_amplitudes(x_m: np.ndarray, decay_per_m: np.ndarray,
     return z
 
 
+SYNTHESIS_BLOCK = 16
+"""Sections transformed together: small buffers, reused, instead of three arrays of the
+whole field's spectrum (the same numbers: each section's transform is its own)."""
+
+
 def synthesise_sections(spec: ComponentSpectrum, z: np.ndarray, n_fft: int,
                         n_t: int) -> np.ndarray:
-    """Fluctuation series at every section by one inverse real FFT.
+    """Fluctuation series at every section by one inverse real FFT per section.
 
     Returns:
         fluctuation [m/s], shape (n_t, n_sec), float64.
     """
-    coeffs = np.zeros((z.shape[0], n_fft // 2 + 1), dtype=complex)
-    coeffs[:, 1 : n_fft // 2] = z * (0.5 * n_fft * spec.amplitudes_ms)
-    series = scipy.fft.irfft(coeffs, n=n_fft, axis=1)[:, :n_t]
-    return np.ascontiguousarray(series.T)
+    half = n_fft // 2
+    out = np.empty((n_t, z.shape[0]))
+    coeffs = np.zeros((min(SYNTHESIS_BLOCK, z.shape[0]), half + 1), dtype=complex)
+    scale = 0.5 * n_fft * spec.amplitudes_ms
+    for lo in range(0, z.shape[0], SYNTHESIS_BLOCK):
+        hi = min(z.shape[0], lo + SYNTHESIS_BLOCK)
+        block = coeffs[: hi - lo]
+        np.multiply(z[lo:hi], scale, out=block[:, 1:half])
+        out[:, lo:hi] = scipy.fft.irfft(block, n=n_fft, axis=1)[:, :n_t].T
+    return out
 
 
 def generate_field(params: WindParams, x_m: np.ndarray, duration_s: float) -> WindField:

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -142,8 +142,23 @@ class StaticSolver:
         return self.stencils[("vertical", 0)].evaluate(x, u, None)[0]
 
 
+SOLVER_CACHE_KEY = "_pancat_static_solver"
+
+
+def model_static_solver(model: CatenaryModel) -> StaticSolver:
+    """The `StaticSolver` of a built model, made once per model (like its stencils,
+    `catenary.loads.model_stencil`): the factorised stiffness and the droppers' solves
+    depend on the model alone, and a solve leaves the solver as it was (its slack test
+    starts from all droppers taut each time), so the static starts of an ensemble's
+    members or of a sweep worker's cases share it."""
+    solver = model.__dict__.get(SOLVER_CACHE_KEY)
+    if solver is None:
+        solver = model.__dict__[SOLVER_CACHE_KEY] = StaticSolver(model)
+    return cast(StaticSolver, solver)
+
+
 def static_state(model: CatenaryModel, wire_loads: Mapping[Any, Any] | None = None,
                  point_loads: Sequence[Any] = ()) -> StaticState:
     """Static state of ``model`` under extra loads (see `StaticSolver.load_vectors`)."""
-    solver = StaticSolver(model)
+    solver = model_static_solver(model)
     return solver.solve(solver.load_vectors(wire_loads, point_loads))

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pancat.catenary.equilibrium import StaticSolver
+from pancat.catenary.equilibrium import model_static_solver
 from pancat.catenary.model import CatenaryModel
 from pancat.catenary.spec import CatenarySpec
 
@@ -67,7 +67,7 @@ def elasticity_curve(model: CatenaryModel, span: int | None = None,
         raise ValueError(f"span must be in [0, {n_spans - 1}], got {span}")
     a, b = geom.support_x[span], geom.support_x[span + 1]
     xs = np.linspace(a, b, n_points)
-    solver = StaticSolver(model)
+    solver = model_static_solver(model)
     z0 = np.array([solver.contact_height(solver.solve(solver.load_vectors()), x) for x in xs])
     up = np.empty(n_points)
     for i, x in enumerate(xs):

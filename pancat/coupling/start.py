@@ -35,6 +35,7 @@ import mujoco
 import numpy as np
 
 from pancat.catenary import StaticSolver, StaticState
+from pancat.catenary.equilibrium import model_static_solver
 from pancat.catenary.assembly import CONTACT
 from pancat.catenary.loads import model_stencil
 from pancat.coupling.contact_geometry import strip_contact_point
@@ -285,7 +286,7 @@ def static_start(model: CatenaryModel, pantographs: list[CoupledPantograph], law
     Raises:
         InputError: a pantograph cannot reach the static wire (working height out of range).
     """
-    solver = StaticSolver(model)
+    solver = model_static_solver(model)
     extra = uplift_N or [0.0] * len(pantographs)
     xs = [start_x_m - cp.offset_m + strip_centre(cp.panto)[0] for cp in pantographs]
     for _ in range(2):  # the strip's x may move with the assembly height (linkages)
