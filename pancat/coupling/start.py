@@ -35,8 +35,8 @@ import mujoco
 import numpy as np
 
 from pancat.catenary import StaticSolver, StaticState
-from pancat.catenary.equilibrium import model_static_solver
 from pancat.catenary.assembly import CONTACT
+from pancat.catenary.equilibrium import model_static_solver
 from pancat.catenary.loads import model_stencil
 from pancat.coupling.contact_geometry import strip_contact_point
 from pancat.coupling.cosim import CoupledPantograph
