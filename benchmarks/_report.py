@@ -31,6 +31,36 @@ from typing import Any
 
 REQUIRED_KEYS = ("case", "value", "unit")
 
+ROOT = Path(__file__).resolve().parents[1]
+"""The repository the benchmarks belong to."""
+BASE_COMMIT = "f8c596e"
+"""The code before the performance issue: what the speed-ups are measured against."""
+
+
+def commit_tree(commit: str = BASE_COMMIT, tree: Path | None = None) -> Path:
+    """A checkout of `commit`: a detached ``git worktree`` at `tree` (default
+    build/ab_<commit>), made the first time.
+
+    Raises:
+        RuntimeError: git could not make it (not a clone, or the commit is missing).
+    """
+    tree = ROOT / "build" / f"ab_{commit}" if tree is None else tree
+    if not (tree / "pancat" / "simulation.py").is_file():
+        done = subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach",
+                               str(tree), commit], capture_output=True, text=True)
+        if done.returncode != 0:
+            raise RuntimeError(f"no checkout of {commit} at {tree}: {done.stderr.strip()}")
+    return tree
+
+
+def child_env(tree: Path) -> dict[str, str]:
+    """Environment of a benchmark's child process running the code of `tree`: that tree
+    first on the path, one BLAS/OpenMP thread, no plot windows, the default compute path."""
+    env = {**os.environ, "PYTHONPATH": str(tree), "OMP_NUM_THREADS": "1",
+           "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "MPLBACKEND": "Agg"}
+    env.pop("PANCAT_COMPUTE_PATH", None)
+    return env
+
 
 def add_json_option(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
     """Add ``--json PATH`` (write the measured rows there as well as printing them)."""

@@ -23,9 +23,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-from _report import add_json_option, write_report
+from _report import ROOT, add_json_option, child_env, commit_tree, write_report
 
-ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_BASE = "810c240"
 CHILD = r"""
 import json, sys
@@ -38,20 +37,9 @@ print(json.dumps(t))
 """
 
 
-def ensure_tree(commit: str) -> Path:
-    """The worktree of `commit` in build/ab_<commit> (made if missing)."""
-    tree = ROOT / "build" / f"ab_{commit}"
-    if not (tree / "pancat").is_dir():
-        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(tree),
-                        commit], check=True, capture_output=True)
-    return tree
-
-
 def member_step_us(tree: Path, case: str, n: int) -> float:
     """FE step per member [us] of an ensemble of n in the code of `tree`."""
-    env = dict(os.environ, PYTHONPATH=str(tree), OMP_NUM_THREADS="1",
-               OPENBLAS_NUM_THREADS="1")
-    env.pop("PANCAT_COMPUTE_PATH", None)
+    env = child_env(tree)
     code = CHILD.format(bench=str(ROOT / "benchmarks"))
     proc = subprocess.run([sys.executable, "-c", code, case, str(n)], env=env,
                           capture_output=True, text=True, cwd=tree)
@@ -66,7 +54,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--sizes", type=int, nargs="+", default=[1, 4, 16])
     args = ap.parse_args(argv)
-    trees = {args.base: ensure_tree(args.base), "this tree": ROOT}
+    trees = {args.base: commit_tree(args.base), "this tree": ROOT}
     best: dict[tuple[str, int, str], float] = {}
     for _ in range(args.rounds):
         for case in ("en50318", "pombo"):

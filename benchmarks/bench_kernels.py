@@ -28,12 +28,10 @@ import os
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
+from _report import BASE_COMMIT, ROOT, child_env, commit_tree
 
-ROOT = Path(__file__).resolve().parents[1]
-BASE_COMMIT = "f8c596e"
 BASE_DIR = ROOT / "build" / "base_kernels"
 SPEED = 300.0 / 3.6
 DT = 1e-3
@@ -44,6 +42,7 @@ import numpy as np
 from pancat.catenary import CatenaryIntegrator, build_model, load_catenary
 from pancat.config import load_scenario
 from pancat.coupling.setup import build_catenary
+
 DT, SPEED = 1e-3, 300.0 / 3.6
 
 def model_of(case):
@@ -167,14 +166,12 @@ def ensemble_step_s(model, n_members: int, steps: int, warm: int, rounds: int) -
 
 def base_step_s(case: str, steps: int, warm: int, rounds: int) -> float | None:
     """The f8c596e CatenaryIntegrator in a subprocess [s per step] (None if unavailable)."""
-    if not BASE_DIR.exists():
-        done = subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach",
-                               str(BASE_DIR), BASE_COMMIT], capture_output=True, text=True)
-        if done.returncode != 0:
-            print(f"  (no base checkout: {done.stderr.strip()})")
-            return None
-    env = dict(os.environ, PYTHONPATH=str(BASE_DIR), OMP_NUM_THREADS="1",
-               OPENBLAS_NUM_THREADS="1")
+    try:
+        commit_tree(BASE_COMMIT, BASE_DIR)
+    except RuntimeError as exc:
+        print(f"  ({exc})")
+        return None
+    env = child_env(BASE_DIR)
     done = subprocess.run([sys.executable, "-c", _DRIVER, case, str(steps), str(warm),
                            str(rounds)], capture_output=True, text=True, env=env,
                           cwd=str(BASE_DIR))

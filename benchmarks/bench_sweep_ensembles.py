@@ -30,14 +30,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-BASE_REF = "f8c596e"
+from _report import BASE_COMMIT, ROOT, child_env, commit_tree
+
 BASE_DIR = ROOT / "build" / "base_windk"
 
 SETUP_CHILD = """
@@ -45,6 +44,7 @@ import json, time
 import pancat.simulation as sim
 from pancat.config import load_scenario
 import pancat.coupling.wind_coupling as wc
+
 phases = {}
 def timed(name, fn):
     def wrap(*a, **k):
@@ -110,18 +110,9 @@ print("JSON" + json.dumps({{"wall_s": wall, "cases": len(recs), "failed": len(re
 """
 
 
-def ensure_base() -> Path:
-    """The f8c596e checkout (created once with git worktree)."""
-    if not (BASE_DIR / "pancat").is_dir():
-        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(BASE_DIR),
-                        BASE_REF], check=True, capture_output=True)
-    return BASE_DIR
-
-
 def child(code: str, tree: Path, timeout: float = 7200.0) -> dict:
     """Run `code` with `tree` first on the path; the dict it prints after 'JSON'."""
-    env = {**os.environ, "PYTHONPATH": str(tree), "OMP_NUM_THREADS": "1",
-           "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "MPLBACKEND": "Agg"}
+    env = child_env(tree)
     proc = subprocess.run([sys.executable, "-c", code], cwd=tree, env=env, text=True,
                           capture_output=True, timeout=timeout)
     for line in proc.stdout.splitlines():
@@ -256,7 +247,7 @@ def main() -> None:
     ap.add_argument("--length-m", type=float, default=100.0, help="run length [m]")
     ap.add_argument("--workers", type=int, nargs="+", default=[1, 2])
     args = ap.parse_args()
-    base = ensure_base() if args.part in ("setup", "sweep", "all") else None
+    base = commit_tree(BASE_COMMIT, BASE_DIR) if args.part in ("setup", "sweep", "all") else None
     if args.part in ("setup", "all"):
         bench_setup(base)
     if args.part in ("wind", "all"):
