@@ -107,6 +107,29 @@ def test_slack_dropper_carries_no_compression():
     assert state.residual < 1e-10
 
 
+def test_a_models_shared_static_solver_solves_as_a_fresh_one():
+    """`model_static_solver` is made once per model, and a solve leaves it as it was: a
+    case with slack droppers after a case with other slack droppers and one without any
+    gives the bits of a fresh solver (the static starts of an ensemble share one)."""
+    from pancat.catenary.equilibrium import model_static_solver
+
+    model = build_model(en50318(spans=3))
+    shared = model_static_solver(model)
+    assert model_static_solver(model) is shared
+    cases = [[(90.0, 800.0, 0.0)], [], [(123.0, 650.0, 0.0), (70.0, 300.0, 0.0)],
+             [(90.0, 800.0, 0.0)]]
+    states = [shared.solve(shared.load_vectors(point_loads=c)) for c in cases]
+    assert states[0].slack.sum() >= 1 and not states[1].slack.any()
+    assert not np.array_equal(states[0].slack, states[2].slack)
+    for c, state in zip(cases, states, strict=True):
+        fresh = StaticSolver(model)
+        ref = fresh.solve(fresh.load_vectors(point_loads=c))
+        assert np.array_equal(state.u["vertical"], ref.u["vertical"])
+        assert np.array_equal(state.dropper_force_N, ref.dropper_force_N)
+        assert np.array_equal(state.slack, ref.slack)
+    assert model_static_solver(build_model(en50318(spans=3))) is not shared
+
+
 def test_mean_wind_static_state_residual(en_model):
     n = en_model.geometry.station_x.size
     solver = StaticSolver(en_model)
