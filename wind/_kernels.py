@@ -97,7 +97,7 @@ def use_kernels() -> bool:
 
 
 @njit_fastmath("reassoc")  # the line sum in vector lanes
-def bridge_group(xs: Any, zr_sec: Any, zi_sec: Any, rate: Any, amp: Any,  # pragma: no cover
+def bridge_group(xs: Any, z_sec: Any, rate: Any, amp: Any,  # pragma: no cover
                  omega: Any,
                  step_r: Any, step_i: Any, x: Any, t: Any, k: Any, rows: Any, innov: Any,
                  lo: Any, hi: Any, uniform: Any, out: Any, e2buf: Any, e_len: Any,
@@ -105,8 +105,8 @@ def bridge_group(xs: Any, zr_sec: Any, zi_sec: Any, rate: Any, amp: Any,  # prag
     """Bridge the points lo..hi-1 (one group of intervals) and write their series.
 
     Args:
-        xs: section positions (n_sec,); zr_sec, zi_sec: real and imaginary parts of the
-            section amplitudes (n_sec, n_f).
+        xs: section positions (n_sec,); z_sec: the section amplitudes as (re, im) pairs,
+            (n_sec, 2 n_f) (the complex (n_sec, n_f) array viewed as floats: no copy).
         rate: decay rates (n_f,) [1/m], > 0; amp: line amplitudes (n_f,) [m/s].
         omega: angular frequencies (n_f,) [rad/s]; step_r, step_i: exp(i omega dt) (n_f,).
         x, t: point positions and times (n,), x increasing; k: interval of each point.
@@ -156,7 +156,7 @@ def bridge_group(xs: Any, zr_sec: Any, zi_sec: Any, rate: Any, amp: Any,  # prag
                 dl = x[j] - xs[kk]
                 for f in range(n_f):
                     e1v[f] = math.expm1(-rate[f] * dl)
-                    zr[f], zi[f] = zr_sec[kk, f], zi_sec[kk, f]
+                    zr[f], zi[f] = z_sec[kk, 2 * f], z_sec[kk, 2 * f + 1]
                 e1p, ep = e1v, e_len[len_row[kk]]
             else:
                 h = x[j] - x[j - 1]
@@ -176,8 +176,8 @@ def bridge_group(xs: Any, zr_sec: Any, zi_sec: Any, rate: Any, amp: Any,  # prag
             for f in range(n_f):
                 xi_r = (innov[row, 2 * f] - 0.5) * root6
                 xi_i = (innov[row, 2 * f + 1] - 0.5) * root6
-                zr[f] = wa[f] * zr[f] + wb[f] * zr_sec[kk + 1, f] + ws[f] * xi_r
-                zi[f] = wa[f] * zi[f] + wb[f] * zi_sec[kk + 1, f] + ws[f] * xi_i
+                zr[f] = wa[f] * zr[f] + wb[f] * z_sec[kk + 1, 2 * f] + ws[f] * xi_r
+                zi[f] = wa[f] * zi[f] + wb[f] * z_sec[kk + 1, 2 * f + 1] + ws[f] * xi_i
             if j == lo or not uniform or j % 256 == 0:
                 for f in range(n_f):
                     phase = t[j] * omega[f]

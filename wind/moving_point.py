@@ -149,7 +149,7 @@ def _moving_component_kernel(xs: np.ndarray, z_sec: np.ndarray, spec: ComponentS
     out = np.empty(x.size)
     e2buf = np.empty((int(rank.max()) + 1, n_f))
     rows = np.empty(x.size, dtype=np.intp)
-    zr, zi = np.ascontiguousarray(z_sec.real), np.ascontiguousarray(z_sec.imag)
+    z_pairs = np.ascontiguousarray(z_sec).view(np.float64)  # (re, im) pairs, no copy
     step_r, step_i = np.ascontiguousarray(step.real), np.ascontiguousarray(step.imag)
     parts = np.empty(2 * n_f * min(x.size, int(rank.max() + 1) * group))
     lengths = np.diff(xs)  # distinct interval lengths (to roundoff of the positions)
@@ -168,7 +168,7 @@ def _moving_component_kernel(xs: np.ndarray, z_sec: np.ndarray, spec: ComponentS
         rows[lo + order] = np.arange(hi - lo)
         innov = parts[: 2 * n_f * (hi - lo)].reshape(hi - lo, 2 * n_f)
         rng.random(out=innov.reshape(-1))  # the draws of unit_innovations, scaled in the kernel
-        _kernels.bridge_group(xs, zr, zi, rate, spec.amplitudes_ms, omega, step_r, step_i,
+        _kernels.bridge_group(xs, z_pairs, rate, spec.amplitudes_ms, omega, step_r, step_i,
                               x, t, k, rows, innov, lo, hi, uniform, out, e2buf, e_len,
                               len_row, ph_r, ph_i)
     return out
