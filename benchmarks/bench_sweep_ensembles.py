@@ -23,7 +23,8 @@ Parts:
 - sweep: cases per hour of a sweep of Pombo-size cases (LN5 20 spans, both planes, CX, wind
   on pantograph and catenary, h = 1 m, dt = 1 ms, `--length-m` of run) on 1 and 2 workers,
   f8c596e against this tree with ensembles off (ensemble_size = 1) and on (the machine's
-  default), the local cluster's start reported apart.
+  default), the local cluster's start reported apart; with ``--rounds N`` the three
+  alternate N times and the fastest of each is kept.
 """
 
 from __future__ import annotations
@@ -205,7 +206,10 @@ def bench_wind() -> None:
         print(f"{row['what']:<48}{row['us_per_step_member']:>9.1f}")
 
 
-def bench_sweep(base: Path, n_cases: int, length_m: float, workers: list[int]) -> None:
+def bench_sweep(base: Path, n_cases: int, length_m: float, workers: list[int],
+                rounds: int = 1) -> None:
+    """The sweep of every config on each worker count, the configs alternating `rounds`
+    times (the machine's speed drifts over minutes); the fastest round of each is kept."""
     seeds = list(range(1, max(1, n_cases // 6) + 1))
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -218,15 +222,20 @@ def bench_sweep(base: Path, n_cases: int, length_m: float, workers: list[int]) -
             configs = [("f8c596e", base, {}), ("this tree, no ensembles", ROOT,
                                                   {"ensemble_size": 1}),
                        ("this tree, ensembles (auto)", ROOT, {})]
-            for name, tree, kw in configs:
-                out = tmp / f"out-{w}-{len(rows)}"
-                r = child(SWEEP_CHILD.format(kwargs=kw, sweep=str(sweep), out=str(out),
-                                             workers=w), tree)
-                compute = r["wall_s"] - r.get("cluster_start_s", 0.0)
-                r.update(name=name, workers=w, cases_per_h=r["cases"] / r["wall_s"] * 3600,
-                         cases_per_h_no_start=r["cases"] / compute * 3600)
-                rows.append(r)
-                print(json.dumps(r), flush=True)
+            best: dict[str, dict] = {}
+            for rnd in range(max(1, rounds)):
+                for name, tree, kw in configs:
+                    out = tmp / f"out-{w}-{len(best)}-{rnd}-{len(name)}"
+                    r = child(SWEEP_CHILD.format(kwargs=kw, sweep=str(sweep), out=str(out),
+                                                 workers=w), tree)
+                    compute = r["wall_s"] - r.get("cluster_start_s", 0.0)
+                    r.update(name=name, workers=w,
+                             cases_per_h=r["cases"] / r["wall_s"] * 3600,
+                             cases_per_h_no_start=r["cases"] / compute * 3600)
+                    print(json.dumps(r), flush=True)
+                    if name not in best or r["wall_s"] < best[name]["wall_s"]:
+                        best[name] = r
+            rows.extend(best[name] for name, _, _ in configs)
     print(f"\n## Sweep: {len(seeds) * 6} Pombo-size cases of {length_m:g} m")
     print(f"{'code':<30}{'workers':>8}{'wall s':>9}{'start s':>9}{'cases/h':>9}"
           f"{'(no start)':>11}{'vs base':>9}  groups / paths")
@@ -246,6 +255,8 @@ def main() -> None:
     ap.add_argument("--cases", type=int, default=48, help="sweep cases (multiple of 6)")
     ap.add_argument("--length-m", type=float, default=100.0, help="run length [m]")
     ap.add_argument("--workers", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--rounds", type=int, default=1,
+                    help="sweep: run the configs alternating this many times, keep the best")
     args = ap.parse_args()
     base = commit_tree(BASE_COMMIT, BASE_DIR) if args.part in ("setup", "sweep", "all") else None
     if args.part in ("setup", "all"):
@@ -253,7 +264,7 @@ def main() -> None:
     if args.part in ("wind", "all"):
         bench_wind()
     if args.part in ("sweep", "all"):
-        bench_sweep(base, args.cases, args.length_m, args.workers)
+        bench_sweep(base, args.cases, args.length_m, args.workers, args.rounds)
 
 
 if __name__ == "__main__":
