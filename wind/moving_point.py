@@ -52,16 +52,15 @@ def bridge_weights(rate: np.ndarray, d_left: ArrayLike, d_right: ArrayLike
     return (1.0 + e1) * q2 / q, (1.0 + e2) * q1 / q, np.sqrt(q1 * q2 / q)
 
 
-def unit_innovations(rng: np.random.Generator, n: int, out: np.ndarray | None = None
-                     ) -> np.ndarray:
+def unit_innovations(rng: np.random.Generator, n: int) -> np.ndarray:
     """Complex innovations of unit variance, E|xi|^2 = 1, uncorrelated [-], shape (n,).
 
     Real and imaginary parts are independent uniforms of variance 1/2 (cheaper than
-    Gaussian or unit-modulus draws; only second moments enter the field's statistics).
-    With `out` (float, shape (2 n,)) they are written there as (re, im) pairs (the same
-    draws), and that view is returned as complex.
+    Gaussian or unit-modulus draws; only second moments enter the field's statistics),
+    drawn as (re, im) pairs: (draw - 0.5) sqrt(6). The compiled bridge
+    (`wind._kernels.bridge_group`) takes the same draws and scales them itself.
     """
-    parts = rng.random(2 * n) if out is None else rng.random(out=out)
+    parts = rng.random(2 * n)
     parts -= 0.5
     parts *= np.sqrt(6.0)
     return parts.view(complex)

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, cast
+from typing import Any
 
 import numpy as np
 
@@ -142,19 +142,14 @@ class StaticSolver:
         return self.stencils[("vertical", 0)].evaluate(x, u, None)[0]
 
 
-SOLVER_CACHE_KEY = "_pancat_static_solver"
-
-
 def model_static_solver(model: CatenaryModel) -> StaticSolver:
-    """The `StaticSolver` of a built model, made once per model (like its stencils,
-    `catenary.loads.model_stencil`): the factorised stiffness and the droppers' solves
-    depend on the model alone, and a solve leaves the solver as it was (its slack test
-    starts from all droppers taut each time), so the static starts of an ensemble's
-    members or of a sweep worker's cases share it."""
-    solver = model.__dict__.get(SOLVER_CACHE_KEY)
-    if solver is None:
-        solver = model.__dict__[SOLVER_CACHE_KEY] = StaticSolver(model)
-    return cast(StaticSolver, solver)
+    """The `StaticSolver` of a built model, made once per model (`CatenaryModel.derived`,
+    like its stencils): the factorised stiffness and the droppers' solves depend on the
+    model alone, and a solve leaves the solver as it was (its slack test starts from all
+    droppers taut each time), so the static starts of an ensemble's members or of a sweep
+    worker's cases share it."""
+    solver: StaticSolver = model.derived(("static solver",), lambda: StaticSolver(model))
+    return solver
 
 
 def static_state(model: CatenaryModel, wire_loads: Mapping[Any, Any] | None = None,

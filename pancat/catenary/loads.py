@@ -101,32 +101,26 @@ class WireStencil:
         return k
 
 
-STENCIL_CACHE_KEY = "_pancat_wire_stencils"
-"""Attribute of a `CatenaryModel` holding its stencils (`model_stencil`)."""
-
-
 def model_stencil(model: Any, plane: str, wire: int) -> WireStencil:
-    """The `WireStencil` of `wire` in `plane` of a built model, made once per model.
+    """The `WireStencil` of `wire` in `plane` of a built model, made once per model
+    (`CatenaryModel.derived`: read-only, shared by its static solver, integrators and
+    start).
 
     Args:
-        model: a `CatenaryModel` (never changed once built: its stencils, read-only, are
-            kept on it and shared by its static solver, integrators and start).
+        model: a `CatenaryModel`.
         plane: "vertical", "lateral", or "lateral_design" (the stagger's design shape, no
             free DOF: for a model without the lateral plane too).
         wire: asm.CONTACT or asm.MESSENGER.
     """
-    cache: dict[tuple[str, int], WireStencil] = model.__dict__.setdefault(
-        STENCIL_CACHE_KEY, {})
-    stencil = cache.get((plane, wire))
-    if stencil is None:
+    def build() -> WireStencil:
         x = model.geometry.station_x
         if plane == "lateral_design":
             design = model.lateral_design_full
-            stencil = WireStencil(x, np.full(design.size, -1), design, wire)
-        else:
-            p = getattr(model, plane)
-            stencil = WireStencil(x, p.free_of_full, p.design_full, wire)
-        cache[(plane, wire)] = stencil
+            return WireStencil(x, np.full(design.size, -1), design, wire)
+        p = getattr(model, plane)
+        return WireStencil(x, p.free_of_full, p.design_full, wire)
+
+    stencil: WireStencil = model.derived(("wire stencil", plane, wire), build)
     return stencil
 
 

@@ -105,6 +105,16 @@ class CatenaryModel:
     surface_offset: object | None = None
     line: object | None = None
 
+    def derived(self, key: tuple[Any, ...], build: Callable[[], Any]) -> Any:
+        """A value that depends on the built model alone (`key` names it), made by
+        `build` once and kept on the model: a model is never changed once built, so its
+        wire stencils and static solver are shared by everything that uses it. A new
+        model (`dataclasses.replace` included) starts without any."""
+        kept: dict[tuple[Any, ...], Any] = self.__dict__.setdefault("_pancat_derived", {})
+        if key not in kept:
+            kept[key] = build()
+        return kept[key]
+
     @property
     def rayleigh(self) -> tuple[float, float]:
         """(alpha [1/s], beta [s]) of C = alpha M + beta K."""

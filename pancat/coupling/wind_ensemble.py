@@ -33,9 +33,9 @@ import numpy as np
 
 from pancat.coupling.wind_catenary import WIRES, update_steps
 from pancat.coupling.wind_coupling import WindCoupling
-from pancat.kernels import contact as ck
 from pancat.kernels import kernel_path
 from pancat.kernels import wind_loads as kern
+from pancat.kernels.table import address
 
 if TYPE_CHECKING:
     from pancat.catenary.model import CatenaryModel
@@ -174,7 +174,7 @@ class EnsembleWind:
         self._w_bodies = np.array([tb.body_ids for tb in tabs], dtype=np.int64)
         self._w_keep = [(p.ext_wrench, p.inertial_wrench, p.data.xfrc_applied,
                          p._strip_sum, p._contact) for p in pantos]  # kept alive
-        ptr = np.array([[ck.address(a) for a in arrays] for arrays in self._w_keep],
+        ptr = np.array([[address(a) for a in arrays] for arrays in self._w_keep],
                        dtype=np.int64)
         strip = np.array([p.strip_id for p in pantos], dtype=np.int64)
         nbody = np.array([p.model.nbody for p in pantos], dtype=np.int64)

@@ -31,7 +31,7 @@ import math
 import numpy as np
 
 from pancat.kernels import njit
-from pancat.kernels.contact import mj_view
+from pancat.kernels.table import mj_view
 
 
 @njit
@@ -232,7 +232,7 @@ def pantograph_wrenches(t_s, active, t0, step, n_t, times, uniform, tables, out,
 
     Args:
         as `table_rows` for t_s .. out; body_ids: (M, r) body of each table row;
-        ptr: (M, N_PW) addresses (`pancat.kernels.contact.address`) of each pantograph's
+        ptr: (M, N_PW) addresses (`pancat.kernels.table.address`) of each pantograph's
             ext_wrench, inertial_wrench, xfrc_applied (nbody, 6) and strip sum and contact
             wrench (6,); strip, nbody: (M,) its strip body and body count.
     """
