@@ -88,6 +88,25 @@ def test_unit_phasors_are_accurate_to_an_ulp():
     assert np.max(np.abs(out[1::2] - np.sin(turn))) <= 2.3e-16
 
 
+def test_negative_expm1_is_within_four_ulp():
+    """The bridge's vectorised expm1 against extended-precision values: within 4 ulp of the
+    result over x in [-800, 0] (scales from 1e-12 to beyond the underflow of exp), 0 and
+    -0 exact, -1 from x = -700 down (NumPy's expm1 is within one: a library call, not in
+    vector lanes)."""
+    rng = np.random.default_rng(5)
+    x = np.concatenate([-rng.random(50_000) * s for s in (1e-12, 1e-6, 0.35, 1.0, 5.0, 50.0,
+                                                          800.0)]
+                       + [np.array([-np.log(2.0) / 2, -1.5 * np.log(2.0), -700.0, -1e300])])
+    out = np.empty_like(x)
+    _kernels.negative_expm1(x, out)
+    exact = np.expm1(x.astype(np.longdouble))
+    ulps = np.abs(out - exact) / np.spacing(np.abs(exact).astype(float))
+    assert np.max(ulps) <= 4.0
+    edge = np.array([0.0, -0.0, -700.0, -1e300])
+    _kernels.negative_expm1(edge, out[:4])
+    assert list(out[:4]) == [0.0, 0.0, -1.0, -1.0]
+
+
 def test_pantograph_force_series_equals_per_sample():
     """The vectorised component forces over a wind history equal the per-sample call
     (yaws across the whole table, beyond its end and at 0)."""

@@ -17,8 +17,10 @@ exact identities that remove most transcendental calls:
 - the total e = expm1(-a (d_left + d_right)) of a point of rank r > 0 is e2 of the
   point before it (d_left + d_right is the distance from that point to the section);
 - e_h is cached while the step between points stays the same (to 1e-12 of the position);
-and its sum over the lines runs in vector lanes (reassociated). So the series equals the
-reference to roundoff, not bit for bit.
+the two expm1 left per interval (its first and last point) are evaluated in vector lanes
+(`negative_expm1`, within 4 ulp; numba's math.expm1 is a scalar library call, 10 ns here,
+a third of the kernel's time), and its sum over the lines runs in vector lanes
+(reassociated). So the series equals the reference to roundoff, not bit for bit.
 
 `unit_phasors` gives the field's random phasors exp(i 2 pi r) by a polynomial sine and
 cosine that vectorise (the reference: NumPy's cos and sin of 2 pi r, ten times slower
@@ -32,6 +34,7 @@ import importlib.util
 import math
 import os
 import sys
+import types
 from collections.abc import Callable
 from typing import Any
 
@@ -49,12 +52,15 @@ def _cache_writable() -> bool:
 
 class _Kernel:
     """numba.njit(cache=True, nogil=True, error_model="numpy") of `func` at its first call;
-    the plain function if numba does not import or compile (one line on stderr)."""
+    the plain function if numba does not import or compile (one line on stderr). A kernel
+    may call another kernel of this module: it is compiled against that kernel's numba
+    dispatcher."""
 
     def __init__(self, func: Callable[..., Any], fastmath: frozenset[str] = frozenset()) -> None:
         self.py_func = func
         self.fastmath = fastmath
         self._run: Callable[..., Any] | None = None
+        self._dispatcher: Any = None
         self.__name__, self.__doc__ = func.__name__, func.__doc__
 
     def __call__(self, *args: Any) -> Any:
@@ -63,15 +69,31 @@ class _Kernel:
             run = self._run = self._compile()
         return run(*args)
 
-    def _compile(self) -> Callable[..., Any]:
-        try:
+    def dispatcher(self) -> Any:
+        """numba's dispatcher of this kernel, made once (raises what numba raises)."""
+        if self._dispatcher is None:
             import numba
 
+            func = self.py_func
+            calls = {name: g for name, g in func.__globals__.items()
+                     if name in func.__code__.co_names and isinstance(g, _Kernel)}
+            if calls:  # the same code, its kernel globals bound to their dispatchers
+                bound = dict(func.__globals__)
+                bound.update({name: g.dispatcher() for name, g in calls.items()})
+                func = types.FunctionType(func.__code__, bound, func.__name__,
+                                          func.__defaults__, func.__closure__)
+                func.__qualname__, func.__module__ = (self.py_func.__qualname__,
+                                                      self.py_func.__module__)
             # error_model="numpy": a float division by zero gives inf/nan instead of a
             # Python exception check, which also lets LLVM vectorise the loops
-            compiled: Callable[..., Any] = numba.njit(
-                cache=_cache_writable(), nogil=True, error_model="numpy",
-                fastmath=set(self.fastmath))(self.py_func)
+            self._dispatcher = numba.njit(cache=_cache_writable(), nogil=True,
+                                          error_model="numpy",
+                                          fastmath=set(self.fastmath))(func)
+        return self._dispatcher
+
+    def _compile(self) -> Callable[..., Any]:
+        try:
+            compiled: Callable[..., Any] = self.dispatcher()
             return compiled
         except Exception as exc:  # noqa: BLE001 - never crash on a numba problem
             print(f"wind: numba unavailable for {self.__name__} ({exc}); using Python",
@@ -94,6 +116,40 @@ def njit_fastmath(*flags: str) -> Callable[[Callable[..., Any]], Callable[..., A
 def use_kernels() -> bool:
     """True when the compiled kernels should run (numba present, path not 'reference')."""
     return NUMBA_AVAILABLE and os.environ.get("PANCAT_COMPUTE_PATH", "auto") != "reference"
+
+
+_EXPM1_P = (1.2617719307481059087798e-4, 3.0299440770744196129956e-2,
+            9.9999999999999999991025e-1)
+_EXPM1_Q = (3.0019850513866445504159e-6, 2.5244834034968410419224e-3,
+            2.2726554820815502876593e-1, 2.0000000000000000000897e0)
+"""Pade form of expm1 on |r| <= ln(2)/2: e = r P(r^2) / (Q(r^2) - r P(r^2)), expm1(r) = 2 e
+(S. L. Moshier's Cephes library, expm1.c)."""
+_LN2_HI, _LN2_LO = 6.93145751953125e-1, 1.42860682030941723212e-6  # ln 2 = hi + lo
+_POW2_NEG = 2.0 ** -np.arange(0, 1011, dtype=np.float64)
+"""2^-k for k = 0..1010, exact (the scale of the reduced expm1; a table lookup vectorises
+where building the exponent's bits would not)."""
+
+
+@njit
+def negative_expm1(x: Any, out: Any) -> None:  # pragma: no cover - compiled
+    """out[i] = expm1(x[i]) for x (n,) <= 0, within 4 ulp (a test keeps it so), in vector
+    lanes (numba's math.expm1 is a scalar library call: 10 ns here, this 3).
+
+    x = k ln 2 + r with k = round(x / ln 2) (Cody-Waite, two-part ln 2) and |r| <= ln(2)/2,
+    then expm1(x) = 2^k expm1(r) + (2^k - 1); x below -700 gives -1 (as expm1 does, to
+    double precision).
+    """
+    p0, p1, p2 = _EXPM1_P
+    q0, q1, q2, q3 = _EXPM1_Q
+    for i in range(x.size):
+        v = max(x[i], -700.0)
+        k = math.floor(v * (1.0 / math.log(2.0)) + 0.5)
+        r = (v - k * _LN2_HI) - k * _LN2_LO
+        rr = r * r
+        pr = r * ((p0 * rr + p1) * rr + p2)
+        e = pr / ((((q0 * rr + q1) * rr + q2) * rr + q3) - pr)
+        s = _POW2_NEG[int(-k)]
+        out[i] = s * (e + e) + (s - 1.0)
 
 
 @njit_fastmath("reassoc")  # the line sum in vector lanes
@@ -127,6 +183,7 @@ def bridge_group(xs: Any, z_sec: Any, rate: Any, amp: Any,  # pragma: no cover
     wa, wb, ws = np.empty(n_f), np.empty(n_f), np.empty(n_f)
     e1v = np.empty(n_f)
     eh = np.empty(n_f)
+    arg = np.empty(n_f)
     h_cached = -1.0
     j0 = lo
     while j0 < hi:
@@ -139,13 +196,15 @@ def bridge_group(xs: Any, z_sec: Any, rate: Any, amp: Any,  # pragma: no cover
         # e2 of the last point exactly, then backwards by the step identity
         d = xr - x[j1]
         for f in range(n_f):
-            e2buf[m, f] = math.expm1(-rate[f] * d)
+            arg[f] = -rate[f] * d
+        negative_expm1(arg, e2buf[m])
         for i in range(m - 1, -1, -1):
             h = x[j0 + i + 1] - x[j0 + i]
             if abs(h - h_cached) > 1e-12 * max(1.0, abs(x[j0 + i])):
                 h_cached = h
                 for f in range(n_f):
-                    eh[f] = math.expm1(-rate[f] * h)
+                    arg[f] = -rate[f] * h
+                negative_expm1(arg, eh)
             for f in range(n_f):
                 e2 = e2buf[i + 1, f]
                 e2buf[i, f] = e2 + eh[f] + e2 * eh[f]
@@ -155,15 +214,17 @@ def bridge_group(xs: Any, z_sec: Any, rate: Any, amp: Any,  # pragma: no cover
             if i == 0:
                 dl = x[j] - xs[kk]
                 for f in range(n_f):
-                    e1v[f] = math.expm1(-rate[f] * dl)
+                    arg[f] = -rate[f] * dl
                     zr[f], zi[f] = z_sec[kk, 2 * f], z_sec[kk, 2 * f + 1]
+                negative_expm1(arg, e1v)
                 e1p, ep = e1v, e_len[len_row[kk]]
             else:
                 h = x[j] - x[j - 1]
                 if abs(h - h_cached) > 1e-12 * max(1.0, abs(x[j])):
                     h_cached = h
                     for f in range(n_f):
-                        eh[f] = math.expm1(-rate[f] * h)
+                        arg[f] = -rate[f] * h
+                    negative_expm1(arg, eh)
                 e1p, ep = eh, e2buf[i - 1]
             e2p = e2buf[i]
             for f in range(n_f):
