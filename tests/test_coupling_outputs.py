@@ -158,6 +158,32 @@ def test_a_slide_only_pantograph_is_not_stepped_to_settle(monkeypatch):
     assert start.strip_can_rotate(cx.loop.pantographs[0].panto)
 
 
+def test_the_start_settles_each_pantograph_once(monkeypatch):
+    """The CX's start runs its static fixed point twice (the strip's x moves with the
+    assembly height) but settles each pantograph once, in the last pass's equilibrium: a
+    settling is 2 000 MuJoCo steps, and one in the first pass only nudged the x of the
+    second (5e-6 N on Fm and sigma of Pombo (d)). The start is still at rest in contact."""
+    import pancat.coupling.start as start
+
+    stepped = []
+    real = start._settle_compiled
+    monkeypatch.setattr(start, "_settle_compiled",
+                        lambda *args: stepped.append(args[0]) or real(*args))
+
+    def crawl(data):
+        data["run"].update(speed_kmh=0.036, length_m=0.01)
+        data["analysis"]["skip_m"] = 0.0
+
+    prep = prepare_run(scenario_with(crawl, "pombo2009_a"))
+    panto = prep.loop.pantographs[0].panto
+    assert stepped == [panto]
+    assert np.abs(panto.data.qvel).max() == 0.0  # at rest after the settling
+    # the start's x is the strip's after the settling (its roll moves it slightly)
+    cp = prep.loop.pantographs[0]
+    assert prep.start.strip_x_m[0] == prep.scenario.run.start_m - cp.offset_m + start.strip_centre(
+        panto)[0]
+
+
 def test_the_compiled_settling_ends_where_the_python_settling_ends(monkeypatch):
     """The CX settles against the wire with its contact compiled
     (`kernels.contact.settle_contact`): the same formulas in the same order as the Python

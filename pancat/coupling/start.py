@@ -288,8 +288,12 @@ def static_start(model: CatenaryModel, pantographs: list[CoupledPantograph], law
     """
     solver = model_static_solver(model)
     extra = uplift_N or [0.0] * len(pantographs)
-    xs = [start_x_m - cp.offset_m + strip_centre(cp.panto)[0] for cp in pantographs]
-    for _ in range(2):  # the strip's x may move with the assembly height (linkages)
+
+    def strip_xs() -> list[float]:
+        return [start_x_m - cp.offset_m + strip_centre(cp.panto)[0] for cp in pantographs]
+
+    xs = strip_xs()
+    for attempt in range(2):  # the strip's x may move with the assembly height (linkages)
         nominal, slopes = [], []
         for k, (x, cp) in enumerate(zip(xs, pantographs, strict=True)):
             z_design = float(model.geometry.contact_design_z(np.array([x]))[0])
@@ -304,13 +308,17 @@ def static_start(model: CatenaryModel, pantographs: list[CoupledPantograph], law
                 cast(Any, cp.panto).place_at_height(heights[k])
             else:
                 _assemble(cp, heights[k], forces[k], k, x, source)
-                y_w = static_wire_y(solver, state, x)
-                settle_in_contact(cp.panto, law, y_w - cp.base_lateral_m,
-                                  zs[k] - cp.base_height_m, forces[k] + extra[k], extra[k])
-        new = [start_x_m - cp.offset_m + strip_centre(cp.panto)[0] for cp in pantographs]
-        if max(abs(a - b) for a, b in zip(new, xs, strict=True)) < 1e-9:
+        new = strip_xs()
+        if attempt == 1 or max(abs(a - b) for a, b in zip(new, xs, strict=True)) < 1e-9:
             break
         xs = new
+    if not raising:  # settled once, in the last pass's equilibrium (a settling is 2000 steps)
+        for k, (x, cp) in enumerate(zip(xs, pantographs, strict=True)):
+            y_w = static_wire_y(solver, state, x)
+            settle_in_contact(cp.panto, law, y_w - cp.base_lateral_m,
+                              zs[k] - cp.base_height_m, forces[k] + extra[k], extra[k])
+        if attempt == 1:  # the strip's x after the settling (its roll moves it slightly)
+            xs = strip_xs()
     pens = [-RAISING_GAP_M if raising else static_penetration(law, f + s)
             for f, s in zip(forces, extra, strict=True)]
     return StaticStart(state, xs, zs, pens, forces, nominal)
