@@ -1,6 +1,7 @@
 """The wind package's compiled kernels equal its NumPy reference: the moving point's
 OU-bridge series to roundoff (same draws, exact identities for the decay factors, the line
-sum reassociated) and the field's section amplitudes to roundoff (polynomial phasors)."""
+sum reassociated), the field's section amplitudes to roundoff (polynomial phasors), and the
+four-lane PCG64 fill NumPy's draws to the bit."""
 
 from __future__ import annotations
 
@@ -105,6 +106,47 @@ def test_negative_expm1_is_within_four_ulp():
     edge = np.array([0.0, -0.0, -700.0, -1e300])
     _kernels.negative_expm1(edge, out[:4])
     assert list(out[:4]) == [0.0, 0.0, -1.0, -1.0]
+
+
+@pytest.mark.parametrize("n", [0, 1, 3, 4, 5, 8, 100_003])
+def test_pcg64_lanes_are_numpys_draws(n):
+    """The four-lane PCG64 fill gives NumPy's doubles bit for bit (every tail length) and
+    leaves the generator where NumPy's own draws would: what follows is the same too."""
+    from wind._pcg64 import pcg64_random
+
+    def stream():
+        return np.random.Generator(np.random.PCG64(np.random.SeedSequence(9, spawn_key=(2, 1))))
+
+    ours, numpys = stream(), stream()
+    out = np.empty(n)
+    pcg64_random(ours, out)
+    assert np.array_equal(out, numpys.random(n))
+    assert ours.bit_generator.state == numpys.bit_generator.state
+    assert np.array_equal(ours.random(7), numpys.random(7))
+
+
+def test_disabled_numba_takes_the_reference_path(monkeypatch):
+    """NUMBA_DISABLE_JIT turns the wind's kernels off as it does pancat's (the four-lane
+    PCG64 fill, an LLVM intrinsic, has no Python form)."""
+    monkeypatch.delenv("PANCAT_COMPUTE_PATH", raising=False)
+    monkeypatch.delenv("NUMBA_DISABLE_JIT", raising=False)
+    assert _kernels.use_kernels()
+    monkeypatch.setenv("NUMBA_DISABLE_JIT", "1")
+    assert not _kernels.use_kernels()
+
+
+def test_pcg64_fill_asks_other_generators():
+    """Another bit generator, or a PCG64 holding a buffered half word, is asked itself."""
+    from wind._pcg64 import pcg64_random
+
+    for make in (lambda: np.random.Generator(np.random.Philox(3)),
+                 lambda: np.random.Generator(np.random.PCG64(3))):
+        ours, theirs = make(), make()
+        ours.integers(0, 2**32, dtype=np.uint32)  # leaves half a word buffered
+        theirs.integers(0, 2**32, dtype=np.uint32)
+        out = np.empty(11)
+        pcg64_random(ours, out)
+        assert np.array_equal(out, theirs.random(11))
 
 
 def test_pantograph_force_series_equals_per_sample():

@@ -114,8 +114,10 @@ def njit_fastmath(*flags: str) -> Callable[[Callable[..., Any]], Callable[..., A
 
 
 def use_kernels() -> bool:
-    """True when the compiled kernels should run (numba present, path not 'reference')."""
-    return NUMBA_AVAILABLE and os.environ.get("PANCAT_COMPUTE_PATH", "auto") != "reference"
+    """True when the compiled kernels should run: numba present and not disabled
+    (NUMBA_DISABLE_JIT, as in `pancat.kernels`), path not 'reference'."""
+    return (NUMBA_AVAILABLE and os.environ.get("NUMBA_DISABLE_JIT", "0") in ("", "0")
+            and os.environ.get("PANCAT_COMPUTE_PATH", "auto") != "reference")
 
 
 _EXPM1_P = (1.2617719307481059087798e-4, 3.0299440770744196129956e-2,

@@ -137,9 +137,15 @@ def correlated_amplitudes(x_m: np.ndarray, decay_per_m: np.ndarray,
     Returns:
         Z [-], shape (n_sec, n_f), complex; |Z[0]| = 1.
     """
-    turns = rng.random((x_m.size, decay_per_m.size))
-    z = np.empty(turns.shape, dtype=complex)  # exp(i 2 pi turns)
     compiled = _kernels.use_kernels()
+    if compiled:  # NumPy's draws, in lanes (wind._pcg64)
+        from wind._pcg64 import pcg64_random
+
+        turns = np.empty((x_m.size, decay_per_m.size))
+        pcg64_random(rng, turns.reshape(-1))
+    else:
+        turns = rng.random((x_m.size, decay_per_m.size))
+    z = np.empty(turns.shape, dtype=complex)  # exp(i 2 pi turns)
     if compiled:
         _kernels.unit_phasors(turns.reshape(-1), z.reshape(-1).view(float))
     else:  # written by parts

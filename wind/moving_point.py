@@ -136,6 +136,7 @@ def _moving_component_kernel(xs: np.ndarray, z_sec: np.ndarray, spec: ComponentS
                              uniform: bool) -> np.ndarray:
     """`_moving_component` by the compiled kernel (`wind._kernels.bridge_group`): the same
     groups and the same draws in the same order as the reference, equal to roundoff."""
+    from wind import _pcg64  # imports numba: only on the compiled path
     rate = np.maximum(spec.decay_per_m, 1e-12)
     n_f = rate.size
     omega = 2.0 * np.pi * spec.frequencies_hz
@@ -166,7 +167,8 @@ def _moving_component_kernel(xs: np.ndarray, z_sec: np.ndarray, spec: ComponentS
         order = np.lexsort((np.arange(lo, hi), rank[lo:hi]))  # rank-major, as drawn
         rows[lo + order] = np.arange(hi - lo)
         innov = parts[: 2 * n_f * (hi - lo)].reshape(hi - lo, 2 * n_f)
-        rng.random(out=innov.reshape(-1))  # the draws of unit_innovations, scaled in the kernel
+        # the draws of unit_innovations (NumPy's bits, in lanes), scaled in the kernel
+        _pcg64.pcg64_random(rng, innov.reshape(-1))
         _kernels.bridge_group(xs, z_pairs, rate, spec.amplitudes_ms, omega, step_r, step_i,
                               x, t, k, rows, innov, lo, hi, uniform, out, e2buf, e_len,
                               len_row, ph_r, ph_i)
