@@ -23,8 +23,9 @@ Parts:
 - sweep: cases per hour of a sweep of Pombo-size cases (LN5 20 spans, both planes, CX, wind
   on pantograph and catenary, h = 1 m, dt = 1 ms, `--length-m` of run) on 1 and 2 workers,
   f8c596e against this tree with ensembles off (ensemble_size = 1) and on (the machine's
-  default), the local cluster's start reported apart; with ``--rounds N`` the three
-  alternate N times and the fastest of each is kept.
+  default), the local cluster's start and the sweep's reports (its tables and envelope
+  figure, drawn once per sweep: seconds of matplotlib) reported apart; with
+  ``--rounds N`` the three alternate N times and the fastest of each is kept.
 """
 
 from __future__ import annotations
@@ -100,6 +101,14 @@ def timed_client(*a, **k):
         start["cluster_start_s"] = time.perf_counter() - t0
         yield c
 runner.dask_client = timed_client
+reports = runner.write_reports
+def timed_reports(*a, **k):  # the sweep's tables and envelope figure (matplotlib)
+    t0 = time.perf_counter()
+    try:
+        return reports(*a, **k)
+    finally:
+        start["reports_s"] = start.get("reports_s", 0.0) + time.perf_counter() - t0
+runner.write_reports = timed_reports
 kw = {kwargs}
 t0 = time.perf_counter()
 res = runner.run_sweep({sweep!r}, {out!r}, n_workers={workers}, progress=False, **kw)
@@ -229,24 +238,33 @@ def bench_sweep(base: Path, n_cases: int, length_m: float, workers: list[int],
                     r = child(SWEEP_CHILD.format(kwargs=kw, sweep=str(sweep), out=str(out),
                                                  workers=w), tree)
                     compute = r["wall_s"] - r.get("cluster_start_s", 0.0)
+                    cases = compute - r.get("reports_s", 0.0)
                     r.update(name=name, workers=w,
                              cases_per_h=r["cases"] / r["wall_s"] * 3600,
-                             cases_per_h_no_start=r["cases"] / compute * 3600)
+                             cases_per_h_no_start=r["cases"] / compute * 3600,
+                             cases_per_h_cases_only=r["cases"] / cases * 3600)
                     print(json.dumps(r), flush=True)
                     if name not in best or r["wall_s"] < best[name]["wall_s"]:
                         best[name] = r
             rows.extend(best[name] for name, _, _ in configs)
     print(f"\n## Sweep: {len(seeds) * 6} Pombo-size cases of {length_m:g} m")
-    print(f"{'code':<30}{'workers':>8}{'wall s':>9}{'start s':>9}{'cases/h':>9}"
-          f"{'(no start)':>11}{'vs base':>9}  groups / paths")
-    base_rate = {r["workers"]: r["cases_per_h_no_start"] for r in rows
-                 if r["name"] == "f8c596e"}
+    print(f"{'code':<30}{'workers':>8}{'wall s':>9}{'start s':>9}{'reports s':>10}"
+          f"{'cases/h':>9}{'(no start)':>11}{'vs base':>9}{'(cases)':>9}{'vs base':>9}"
+          "  groups / paths")
+    base = {r["workers"]: r for r in rows if r["name"] == "f8c596e"}
     for r in rows:
+        b = base[r["workers"]]
         print(f"{r['name']:<30}{r['workers']:>8}{r['wall_s']:>9.1f}"
-              f"{r.get('cluster_start_s', float('nan')):>9.1f}{r['cases_per_h']:>9.0f}"
+              f"{r.get('cluster_start_s', float('nan')):>9.1f}"
+              f"{r.get('reports_s', float('nan')):>10.1f}{r['cases_per_h']:>9.0f}"
               f"{r['cases_per_h_no_start']:>11.0f}"
-              f"{r['cases_per_h_no_start'] / base_rate[r['workers']]:>9.2f}  "
+              f"{r['cases_per_h_no_start'] / b['cases_per_h_no_start']:>9.2f}"
+              f"{r['cases_per_h_cases_only']:>9.0f}"
+              f"{r['cases_per_h_cases_only'] / b['cases_per_h_cases_only']:>9.2f}  "
               f"{r['groups'] or '-'} {r['paths']}")
+    print("(no start): the cluster's start left out; (cases): the sweep's reports (tables "
+          "and the envelope figure, drawn once per sweep) left out too, i.e. the rate of "
+          "the cases themselves")
 
 
 def main() -> None:
