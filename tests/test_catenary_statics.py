@@ -107,6 +107,27 @@ def test_slack_dropper_carries_no_compression():
     assert state.residual < 1e-10
 
 
+def test_dropper_solves_are_made_when_needed_and_are_the_same_bits():
+    """A static state solves the unit-load columns of its slack droppers only (every
+    dropper taut: none); columns solved one by one, in any order, are the bits of the
+    whole G solved at once (LAPACK solves each right-hand side on its own)."""
+    model = build_model(en50318(spans=3))
+    solver = StaticSolver(model)
+    taut = solver.solve(solver.load_vectors(point_loads=[(90.0, 100.0, 0.0)]))
+    assert not taut.slack.any() and not solver.slack._solved.any()
+    slack = solver.solve(solver.load_vectors(point_loads=[(90.0, 800.0, 0.0)]))
+    assert 1 <= solver.slack._solved.sum() < solver.slack.n
+    assert solver.slack._solved[slack.slack].all()
+    whole = StaticSolver(model).slack
+    n = whole.n
+    piecewise = StaticSolver(model).slack
+    for j in (n - 1, 0, n // 2):
+        piecewise.columns(np.array([j]))
+    assert np.array_equal(piecewise.g, whole.g)
+    for (lo, hi, z), (lo2, hi2, z2) in zip(piecewise.windows, whole.windows, strict=True):
+        assert (lo, hi) == (lo2, hi2) and np.array_equal(z, z2)
+
+
 def test_a_models_shared_static_solver_solves_as_a_fresh_one():
     """`model_static_solver` is made once per model, and a solve leaves it as it was: a
     case with slack droppers after a case with other slack droppers and one without any

@@ -19,6 +19,8 @@ follow from a small linear complementarity problem on the dropper forces
 
 from __future__ import annotations
 
+from typing import cast
+
 import numpy as np
 
 from pancat.catenary.banded import SUBNORMAL_GUARD, BandedCholesky
@@ -30,7 +32,7 @@ _WINDOW_REL = 1e-17    # Z_j entries below this fraction of max|Z_j| are dropped
 
 
 class SlackDroppers:
-    """Precomputed solves of the dropper vectors for one factorised matrix.
+    """Solves of the dropper vectors for one factorised matrix (made at their first use).
 
     Args:
         factor: Cholesky factor of A, size n.
@@ -43,19 +45,13 @@ class SlackDroppers:
     def __init__(self, factor: BandedCholesky, messenger_dof: np.ndarray,
                  contact_dof: np.ndarray, preload_N: np.ndarray, stiffness_N_per_m: np.ndarray,
                  stiffness_factor: float):
-        n, nd = factor.n, messenger_dof.size
+        nd = messenger_dof.size
         if np.any(messenger_dof < 0) or np.any(contact_dof < 0):
             raise ModelError("a dropper ends on a constrained DOF")
-        self.g = np.empty((nd, nd))
-        self.windows: list[tuple[int, int, np.ndarray]] = []
-        for start in range(0, nd, _BLOCK):
-            cols = np.arange(start, min(start + _BLOCK, nd))
-            b = np.zeros((n, cols.size), order="F")
-            b[messenger_dof[cols], np.arange(cols.size)] = 1.0
-            b[contact_dof[cols], np.arange(cols.size)] = -1.0
-            z = factor.solve_inplace(b)
-            self.g[:, cols] = z[messenger_dof] - z[contact_dof]
-            self.windows.extend(_window(z[:, i]) for i in range(cols.size))
+        self._factor = factor
+        self._g = np.zeros((nd, nd))
+        self._solved = np.zeros(nd, dtype=bool)
+        self._windows: list[tuple[int, int, np.ndarray] | None] = [None] * nd
         self.mdof, self.cdof = messenger_dof, contact_dof
         self.f0, self.k = preload_N, stiffness_N_per_m
         self.s = stiffness_factor
@@ -66,6 +62,42 @@ class SlackDroppers:
         self.sk = self.s * self.k
         self._mask = np.zeros(nd, dtype=bool)
         self._tol = 1e-9 * max(float(np.max(np.abs(preload_N), initial=0.0)), 1.0)
+
+    @property
+    def g(self) -> np.ndarray:
+        """G = B^T A^-1 B [m/N], (n_d, n_d), every column solved."""
+        return self.columns(np.arange(self.n))
+
+    @property
+    def windows(self) -> list[tuple[int, int, np.ndarray]]:
+        """(lo, hi, Z_j[lo:hi]) of every dropper's A^-1 b_j (`_window`)."""
+        self.columns(np.arange(self.n))
+        return cast(list[tuple[int, int, np.ndarray]], self._windows)
+
+    def window(self, j: int) -> tuple[int, int, np.ndarray]:
+        """(lo, hi, Z_j[lo:hi]) of dropper j, solved if it was not."""
+        self.columns(np.array([j]))
+        return cast(tuple[int, int, np.ndarray], self._windows[j])
+
+    def columns(self, cols: np.ndarray) -> np.ndarray:
+        """G[:, cols] [m/N], (n_d, len(cols)). A column is solved at its first use: a
+        static state needs those of its slack droppers only (often none or one), a time
+        step all of them (the integrators ask for `windows` before the first step). The
+        solves go by blocks of droppers through LAPACK's multi-right-hand-side dpbtrs,
+        which solves each column on its own: the same bits whatever the blocks."""
+        missing = np.asarray(cols)[~self._solved[cols]]
+        n = self._factor.n
+        for start in range(0, missing.size, _BLOCK):
+            block = missing[start : start + _BLOCK]
+            b = np.zeros((n, block.size), order="F")
+            b[self.mdof[block], np.arange(block.size)] = 1.0
+            b[self.cdof[block], np.arange(block.size)] = -1.0
+            z = self._factor.solve_inplace(b)
+            self._g[:, block] = z[self.mdof] - z[self.cdof]
+            for i, j in enumerate(block.tolist()):
+                self._windows[j] = _window(z[:, i])
+            self._solved[block] = True
+        return self._g[:, cols]
 
     def elongation(self, u: np.ndarray, out: np.ndarray) -> np.ndarray:
         """Dropper elongations b^T u [m] into out, shape (n_d,)."""
@@ -107,8 +139,9 @@ class SlackDroppers:
             np.copyto(p, q)
             if slack.size == 0:
                 return slack, np.zeros(0)
-            mu = self._removed_compression(slack, q)
-            p -= self.sk * (self.g[:, slack] @ mu)
+            g_s = self.columns(slack)
+            mu = self._removed_compression(slack, q, g_s)
+            p -= self.sk * (g_s @ mu)
             p[slack] += mu
             bad_out = np.flatnonzero((p < -tol) & ~mask)
             bad_in = slack[mu < -tol]
@@ -119,12 +152,14 @@ class SlackDroppers:
             mask[j] = not mask[j]
         raise ModelError("slack droppers: complementarity pivoting did not terminate")
 
-    def _removed_compression(self, slack: np.ndarray, q: np.ndarray) -> np.ndarray:
-        """mu_S solving W_SS mu_S = -q_S (scalar division for one slack dropper)."""
+    def _removed_compression(self, slack: np.ndarray, q: np.ndarray, g_s: np.ndarray
+                             ) -> np.ndarray:
+        """mu_S solving W_SS mu_S = -q_S (scalar division for one slack dropper);
+        g_s = G[:, S]."""
         if slack.size == 1:
             j = slack[0]
-            return np.array([-q[j] / (1.0 - self.sk[j] * self.g[j, j])])
-        w_ss = np.eye(slack.size) - self.sk[slack, None] * self.g[np.ix_(slack, slack)]
+            return np.array([-q[j] / (1.0 - self.sk[j] * g_s[j, 0])])
+        w_ss = np.eye(slack.size) - self.sk[slack, None] * g_s[slack, :]
         return np.linalg.solve(w_ss, -q[slack])
 
 

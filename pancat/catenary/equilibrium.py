@@ -118,7 +118,7 @@ class StaticSolver:
             q = self.slack.elastic_force(u["vertical"], np.empty(nd))
             idx, mu = self.slack.active_set(q)
             for j, mj in zip(idx.tolist(), mu.tolist(), strict=True):
-                lo, hi, zj = self.slack.windows[j]
+                lo, hi, zj = self.slack.window(j)
                 u["vertical"][lo:hi] -= mj * zj
                 extra[self.mdof[j]] -= mj
                 extra[self.cdof[j]] += mj
