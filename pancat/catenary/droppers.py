@@ -80,11 +80,13 @@ class SlackDroppers:
         return cast(tuple[int, int, np.ndarray], self._windows[j])
 
     def columns(self, cols: np.ndarray) -> np.ndarray:
-        """G[:, cols] [m/N], (n_d, len(cols)). A column is solved at its first use: a
-        static state needs those of its slack droppers only (often none or one), a time
-        step all of them (the integrators ask for `windows` before the first step). The
-        solves go by blocks of droppers through LAPACK's multi-right-hand-side dpbtrs,
-        which solves each column on its own: the same bits whatever the blocks."""
+        """The columns `G[:, cols]` [m/N], (n_d, len(cols)).
+
+        A column is solved at its first use: a static state needs those of its slack
+        droppers only (often none or one), a time step all of them (the integrators ask
+        for `windows` before the first step). The solves go by blocks of droppers through
+        LAPACK's multi-right-hand-side dpbtrs, which solves each column on its own: the
+        same bits whatever the blocks."""
         missing = np.asarray(cols)[~self._solved[cols]]
         n = self._factor.n
         for start in range(0, missing.size, _BLOCK):
