@@ -5,7 +5,7 @@ linear congruential generator, s_{i+1} = a s_i + c (mod 2^128), whose draw i is 
 XSL-RR output of s_i (the two halves xor-ed, rotated by the top six bits), and one chain
 of 128-bit multiply-adds is bound by its latency. Four chains of the same sequence, lane l
 holding s_{4m+l+1} and stepping by (a^4, c (a^3 + a^2 + a + 1)), keep the multiplier busy:
-1.5 ns a draw, the very draws NumPy gives, in its order, and the generator is then
+1.7 ns a draw, the very draws NumPy gives, in its order, and the generator is then
 advanced past them (`PCG64.advance`), so it continues as if NumPy had drawn them.
 
 The 128-bit multiply-add is an LLVM intrinsic (`i128` arithmetic). This module imports
@@ -30,10 +30,12 @@ _MULTIPLIER = (2549297995355413924 << 64) + 4865540595714422341
 _MOD = (1 << 128) - 1
 _LOW = (1 << 64) - 1
 LANES = 4
+_MULTIPLIER_4 = pow(_MULTIPLIER, LANES, 1 << 128)
+"""a^4 mod 2^128: the lanes' multiplier (each lane steps four draws at a time)."""
 
 
-def _mul_add_128_typing(typingctx: Any, s_hi: Any, s_lo: Any, a_hi: Any, a_lo: Any, c_hi: Any,
-                 c_lo: Any) -> Any:
+def _mul_add_128_typing(typingctx: Any, s_hi: Any, s_lo: Any, a_hi: Any, a_lo: Any,
+                        c_hi: Any, c_lo: Any) -> Any:
     """(s a + c) mod 2^128 of 128-bit numbers given as (high, low) uint64 halves."""
     u64 = types.uint64
     signature = types.UniTuple(u64, 2)(u64, u64, u64, u64, u64, u64)  # type: ignore[no-untyped-call]
@@ -109,15 +111,13 @@ def pcg64_random(rng: np.random.Generator, out: np.ndarray) -> None:
             or not out.flags.c_contiguous or out.dtype != np.float64:
         rng.random(out=out)
         return
-    s, inc = int(state["state"]["state"]), int(state["state"]["inc"])
-    lanes = []
+    s0, inc = int(state["state"]["state"]), int(state["state"]["inc"])
+    lanes = [s0]
     for _ in range(LANES):
-        s = (s * _MULTIPLIER + inc) & _MOD
-        lanes.append(s)
-    a, c = 1, 0
-    for _ in range(LANES):  # (a, c) of four steps
-        a, c = (a * _MULTIPLIER) & _MOD, (c * _MULTIPLIER + inc) & _MOD
-    s_hi, s_lo = _halves(lanes)
+        lanes.append((lanes[-1] * _MULTIPLIER + inc) & _MOD)
+    c = (lanes[-1] - _MULTIPLIER_4 * s0) & _MOD  # s_4 = a^4 s_0 + c: four steps' increment
+    s_hi, s_lo = _halves(lanes[1:])
+    a = _MULTIPLIER_4
     try:
         _fill_lanes(s_hi, s_lo, np.uint64(a >> 64), np.uint64(a & _LOW), np.uint64(c >> 64),
                     np.uint64(c & _LOW), out)

@@ -138,17 +138,15 @@ def correlated_amplitudes(x_m: np.ndarray, decay_per_m: np.ndarray,
         Z [-], shape (n_sec, n_f), complex; |Z[0]| = 1.
     """
     compiled = _kernels.use_kernels()
-    if compiled:  # NumPy's draws, in lanes (wind._pcg64)
+    z = np.empty((x_m.size, decay_per_m.size), dtype=complex)  # exp(i 2 pi turns)
+    if compiled:  # NumPy's draws in lanes (wind._pcg64), polynomial phasors
         from wind._pcg64 import pcg64_random
 
-        turns = np.empty((x_m.size, decay_per_m.size))
+        turns = np.empty(z.shape)
         pcg64_random(rng, turns.reshape(-1))
-    else:
-        turns = rng.random((x_m.size, decay_per_m.size))
-    z = np.empty(turns.shape, dtype=complex)  # exp(i 2 pi turns)
-    if compiled:
         _kernels.unit_phasors(turns.reshape(-1), z.reshape(-1).view(float))
     else:  # written by parts
+        turns = rng.random(z.shape)
         turns *= 2.0 * np.pi
         np.cos(turns, out=z.real)
         np.sin(turns, out=z.imag)

@@ -65,29 +65,36 @@ class SlackDroppers:
 
     @property
     def g(self) -> np.ndarray:
-        """G = B^T A^-1 B [m/N], (n_d, n_d), every column solved."""
-        return self.columns(np.arange(self.n))
+        """G = B^T A^-1 B [m/N], (n_d, n_d), every column solved (the array itself)."""
+        self._solve(np.flatnonzero(~self._solved))
+        return self._g
 
     @property
     def windows(self) -> list[tuple[int, int, np.ndarray]]:
         """(lo, hi, Z_j[lo:hi]) of every dropper's A^-1 b_j (`_window`)."""
-        self.columns(np.arange(self.n))
+        self._solve(np.flatnonzero(~self._solved))
         return cast(list[tuple[int, int, np.ndarray]], self._windows)
 
     def window(self, j: int) -> tuple[int, int, np.ndarray]:
         """(lo, hi, Z_j[lo:hi]) of dropper j, solved if it was not."""
-        self.columns(np.array([j]))
+        if not self._solved[j]:
+            self._solve(np.array([j]))
         return cast(tuple[int, int, np.ndarray], self._windows[j])
 
     def columns(self, cols: np.ndarray) -> np.ndarray:
-        """The columns `G[:, cols]` [m/N], (n_d, len(cols)).
+        """The columns `G[:, cols]` [m/N], (n_d, len(cols)), solved if they were not."""
+        cols = np.asarray(cols)
+        self._solve(cols[~self._solved[cols]])
+        return self._g[:, cols]
+
+    def _solve(self, missing: np.ndarray) -> None:
+        """Solve A^-1 b_j of the droppers `missing` (not solved yet).
 
         A column is solved at its first use: a static state needs those of its slack
         droppers only (often none or one), a time step all of them (the integrators ask
         for `windows` before the first step). The solves go by blocks of droppers through
         LAPACK's multi-right-hand-side dpbtrs, which solves each column on its own: the
         same bits whatever the blocks."""
-        missing = np.asarray(cols)[~self._solved[cols]]
         n = self._factor.n
         for start in range(0, missing.size, _BLOCK):
             block = missing[start : start + _BLOCK]
@@ -99,7 +106,6 @@ class SlackDroppers:
             for i, j in enumerate(block.tolist()):
                 self._windows[j] = _window(z[:, i])
             self._solved[block] = True
-        return self._g[:, cols]
 
     def elongation(self, u: np.ndarray, out: np.ndarray) -> np.ndarray:
         """Dropper elongations b^T u [m] into out, shape (n_d,)."""

@@ -247,10 +247,11 @@ class EnsembleIntegrator:
         for k, s in enumerate(statics):
             if s is not None:
                 kp.slack[k] = s.slack
-        lo = np.array([w[0] for w in sl.windows], dtype=np.int64)
-        hi = np.array([w[1] for w in sl.windows], dtype=np.int64)
+        windows = sl.windows
+        lo = np.array([w[0] for w in windows], dtype=np.int64)
+        hi = np.array([w[1] for w in windows], dtype=np.int64)
         self._win = (lo, hi, np.concatenate([[0], np.cumsum(hi - lo)]).astype(np.int64),
-                     np.concatenate([w[2] for w in sl.windows]))
+                     np.concatenate([w[2] for w in windows]))
         self._slack_weight = 1.0 + st.al
         nd = mdof.size
         self._lcp_work = np.zeros((2, nd))

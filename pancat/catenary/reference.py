@@ -217,8 +217,7 @@ class ReferenceIntegrator(WireView):
         sl.slack[idx] = True
         weight = 1.0 + st.al
         for j, mj in zip(idx.tolist(), mu.tolist(), strict=True):
-            window: tuple[int, int, np.ndarray] = sl.windows[j]
-            st.correct(*window, -weight * mj)
+            st.correct(*sl.window(j), -weight * mj)
             if st.al != 0.0:  # HHT: the slack force is part of the load of this step
                 st.f_prev[sl.mdof[j]] -= mj
                 st.f_prev[sl.cdof[j]] += mj
