@@ -180,3 +180,33 @@ def test_without_a_writable_cache_kernels_compile_uncached_with_one_warning():
     assert out[:3] == ["kernel", "True", "False"]
     assert float(out[3]) <= 1e-10
     assert len(err) == 1 and "no writable numba cache" in err[0]
+
+
+@pytest.mark.parametrize("constant", [False, True])
+def test_distributed_loads_of_many_members_are_each_members_own_bits(constant):
+    """The nodal loads of N members (the integrator's column-major state) equal bit for
+    bit the one-member sums of each member alone, and a dense L @ q to roundoff."""
+    from pancat.catenary import kernels as kn
+
+    rng = np.random.default_rng(7)
+    n, n_q, n_members = 57, 40, 6
+    dense = np.zeros((n, n_q))
+    for i in range(n):  # up to three entries a row, some rows empty
+        cols = rng.choice(n_q, size=int(rng.integers(0, 4)), replace=False)
+        dense[i, cols] = rng.standard_normal(cols.size)
+    from scipy.sparse import csr_matrix
+    csr = csr_matrix(dense)
+    cols, coef = kn.padded_rows(csr.indptr, csr.indices, csr.data)
+    q = np.asfortranarray(rng.standard_normal((n_q, n_members + 2)))  # 2 spare columns
+    f_const = (np.asfortranarray(rng.standard_normal((n + 1, n_members + 2))) if constant
+               else np.zeros((0, 0)))
+    f = np.full((n + 1, n_members + 2), np.nan, order="F")
+    kn.distributed_nodal_rows(cols, coef, q, f, n_members, f_const)
+    for k in range(n_members):  # each member alone, its own contiguous column
+        fk = np.full((n + 1, 1), np.nan)
+        ck = np.ascontiguousarray(f_const[:, k : k + 1]) if constant else f_const
+        kn.distributed_nodal_rows(cols, coef, np.ascontiguousarray(q[:, k : k + 1]), fk, 1, ck)
+        assert np.array_equal(f[:n, k], fk[:n, 0])
+    want = dense @ q[:, :n_members] + (f_const[:n, :n_members] if constant else 0.0)
+    np.testing.assert_allclose(f[:n, :n_members], want, rtol=1e-13, atol=1e-13)
+    assert np.all(np.isnan(f[:, n_members:])) and np.all(np.isnan(f[n]))

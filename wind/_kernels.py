@@ -34,6 +34,7 @@ import importlib.util
 import math
 import os
 import sys
+import threading
 import types
 from collections.abc import Callable
 from typing import Any
@@ -48,6 +49,11 @@ def _cache_writable() -> bool:
     """Whether numba can cache next to this file or in NUMBA_CACHE_DIR."""
     folder = os.environ.get("NUMBA_CACHE_DIR") or os.path.dirname(os.path.abspath(__file__))
     return os.access(folder, os.W_OK)
+
+
+_COMPILING = threading.RLock()
+"""Held while a kernel is compiled or loaded (a kernel's compilation may compile those it
+calls: reentrant)."""
 
 
 class _Kernel:
@@ -66,7 +72,10 @@ class _Kernel:
     def __call__(self, *args: Any) -> Any:
         run = self._run
         if run is None:
-            run = self._run = self._compile()
+            with _COMPILING:  # the components' threads may call a kernel first together
+                if self._run is None:
+                    self._run = self._compile()
+                run = self._run
         return run(*args)
 
     def dispatcher(self) -> Any:

@@ -31,6 +31,7 @@ from wind.coherence import decay_rate, markov_ratio
 from wind.errors import WindInputError
 from wind.params import WindParams
 from wind.spectra import bin_variances, get_spectrum
+from wind.threads import map_components
 
 
 @dataclass(frozen=True)
@@ -207,14 +208,18 @@ def generate_field(params: WindParams, x_m: np.ndarray, duration_s: float) -> Wi
         raise WindInputError(params.source, "duration_s", f"must be > 0, got {duration_s!r}")
     n_fft = synthesis_length(params, duration_s)
     n_t = int(math.floor(duration_s / params.time_step_s + 1e-9)) + 1
-    spectra, amplitudes, series = {}, {}, {}
-    for key, component in enumerate(("u", "w")):
-        spec = component_spectrum(params, component, n_fft)
+
+    def make(key: int) -> tuple[ComponentSpectrum, np.ndarray, np.ndarray]:
+        spec = component_spectrum(params, ("u", "w")[key], n_fft)
         rng = np.random.Generator(np.random.PCG64(
             np.random.SeedSequence(params.seed, spawn_key=(key,))))
         z = correlated_amplitudes(x, spec.decay_per_m, rng)
-        spectra[component], amplitudes[component] = spec, z
-        series[component] = synthesise_sections(spec, z, n_fft, n_t)
+        return spec, z, synthesise_sections(spec, z, n_fft, n_t)
+
+    made = map_components(make, (0, 1))  # u and w side by side (wind.threads)
+    spectra = {c: m[0] for c, m in zip(("u", "w"), made, strict=True)}
+    amplitudes = {c: m[1] for c, m in zip(("u", "w"), made, strict=True)}
+    series = {c: m[2] for c, m in zip(("u", "w"), made, strict=True)}
     series["u"] += params.mean_speed_ms
     t = params.time_step_s * np.arange(n_t)
     return WindField(params, x, t, series["u"], series["w"], spectra, amplitudes, n_fft)

@@ -33,6 +33,7 @@ from numpy.typing import ArrayLike
 from wind import _kernels
 from wind.errors import WindInputError
 from wind.field import ComponentSpectrum, WindField
+from wind.threads import map_components
 
 GROUP_AMPLITUDES = 65536
 """Amplitudes bridged together (intervals per group = this // n_f): sets the order in which
@@ -201,12 +202,15 @@ def moving_point_series(field: WindField, x0_m: float, speed_ms: float, t_s: np.
         raise WindInputError(field.params.source, "moving point",
                              f"positions {x.min():.1f}..{x.max():.1f} m leave the sections "
                              f"{field.x_m[0]:.1f}..{field.x_m[-1]:.1f} m")
-    result = []
-    for key, comp in enumerate(("u", "w")):
+
+    def component(key: int) -> np.ndarray:
+        comp = ("u", "w")[key]
         rng = np.random.Generator(np.random.PCG64(
             np.random.SeedSequence(field.params.seed, spawn_key=(2, probe, key))))
-        result.append(_moving_component(field, field.spectra[comp], field.amplitudes[comp],
-                                        x, t, rng))
+        return _moving_component(field, field.spectra[comp], field.amplitudes[comp], x, t,
+                                 rng)
+
+    result = map_components(component, (0, 1))  # u and w side by side (wind.threads)
     result[0] += field.params.mean_speed_ms
     return result[0], result[1]
 

@@ -3,7 +3,8 @@
 By default a `LocalCluster` of worker *processes* sized to the machine (one per usable
 core), one thread each, with one BLAS/OpenMP thread per worker (``OMP_NUM_THREADS``,
 ``OPENBLAS_NUM_THREADS``, ``MKL_NUM_THREADS`` = 1 set in the workers' environment before
-they start): a case is a serial time loop, so parallelism is across cases. With
+they start) and the cores per worker as the wind set-up's threads (``PANCAT_THREADS``,
+`wind.threads`): a case is a serial time loop, so parallelism is across cases. With
 ``scheduler=ADDRESS`` the cases go to an existing cluster (its workers must be able to
 import pancat); an unreachable address fails with `InputError` within `timeout_s`.
 Without one, the environment variable ``DASK_SCHEDULER_ADDRESS`` (Dask's own convention)
@@ -35,6 +36,18 @@ from pancat.sweep.spec import SweepCase
 
 ONE_THREAD_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 """Environment of local workers: one BLAS thread each (parallel across cases)."""
+
+
+
+def worker_environment(n_workers: int) -> dict[str, str]:
+    """Environment of `n_workers` local workers: one BLAS thread each (`ONE_THREAD_ENV`)
+    and the cores per worker as the wind set-up's threads (`wind.threads`; a value the
+    user set is kept)."""
+    from wind.threads import THREADS_ENV, available_cores
+
+    per_worker = max(1, available_cores() // max(1, n_workers))
+    return {**ONE_THREAD_ENV, THREADS_ENV: os.environ.get(THREADS_ENV) or str(per_worker)}
+
 
 SCHEDULER_TIMEOUT_S = 10.0
 """Time allowed to reach an existing scheduler [s]."""
@@ -141,7 +154,7 @@ def dask_client(scheduler: Any = None, n_workers: int | None = None,
             LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                       dashboard_address=":0", silence_logs=logging.ERROR,
                       resources={CASE_SLOT: 1},
-                      env=dict(ONE_THREAD_ENV)) as cluster, \
+                      env=worker_environment(n)) as cluster, \
             Client(cluster) as client:
         client.pancat_case_slots = True  # its workers carry CASE_SLOT (run_cases uses it)
         _announce(client)
