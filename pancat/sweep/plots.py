@@ -11,6 +11,7 @@ speed where the limit lies beyond the grid. matplotlib is imported here only (Ag
 from __future__ import annotations
 
 import math
+import threading
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -18,6 +19,23 @@ import numpy as np
 
 from pancat.sweep.criteria import Criterion
 from pancat.sweep.envelope import PointResult
+
+
+def import_meanwhile() -> threading.Thread:
+    """Import matplotlib's figure and Agg canvas in a background thread (started), so
+    that a sweep's client, idle while its workers compute, has them when it draws the
+    envelope (a second of imports otherwise added to the sweep's end). An import that
+    fails here fails again, and is reported, where the figure is drawn."""
+    def run() -> None:
+        try:
+            import matplotlib.backends.backend_agg  # noqa: F401
+            import matplotlib.figure  # noqa: F401
+        except Exception:  # noqa: BLE001, S110 - reported by plot_envelope's own import
+            pass
+
+    thread = threading.Thread(target=run, name="pancat-import-matplotlib", daemon=True)
+    thread.start()
+    return thread
 
 
 def margin_grid(points: Sequence[PointResult], name: str
@@ -34,11 +52,23 @@ def margin_grid(points: Sequence[PointResult], name: str
 def plot_envelope(points: Sequence[PointResult], criteria: Sequence[Criterion],
                   speed_limits: Sequence[dict], path: str | Path, title: str = "",
                   wind_alarms: Sequence[dict] = ()) -> Path:
-    """Write the envelope figure of one slice (see module docstring) to `path` (PNG).
+    """Write the envelope figure of one slice (`envelope_figure`) to `path` (PNG)."""
+    fig = envelope_figure(points, criteria, speed_limits, title, wind_alarms)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    return path
+
+
+def envelope_figure(points: Sequence[PointResult], criteria: Sequence[Criterion],
+                    speed_limits: Sequence[dict], title: str = "",
+                    wind_alarms: Sequence[dict] = ()):
+    """The envelope figure of one slice (see module docstring): a matplotlib `Figure`
+    on an Agg canvas.
 
     The first panel is the envelope itself: allowed (green), not allowed (red) and
     unknown (grey) grid points, the speed limit per wind speed (dashed) and the wind
-    alarm speed per train speed (solid, dots); then one panel per criterion.
+    alarm speed per train speed (solid, dots); then one panel per criterion, three a row.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -46,29 +76,54 @@ def plot_envelope(points: Sequence[PointResult], criteria: Sequence[Criterion],
     n = len(criteria) + 1
     ncol = min(3, n)
     nrow = math.ceil(n / ncol)
-    fig = Figure(figsize=(4.2 * ncol, 3.4 * nrow), layout="constrained")
+    top = _TITLE_IN if title else 0.0
+    fig = Figure(figsize=(_CELL_IN[0] * ncol, _CELL_IN[1] * nrow + top))
     FigureCanvasAgg(fig)
-    axes = fig.subplots(nrow, ncol, squeeze=False).ravel()
-    _envelope_panel(axes[0], points, speed_limits, wind_alarms)
-    for ax, crit in zip(axes[1:], criteria, strict=False):
-        _panel(ax, fig, points, crit, speed_limits)
-    for ax in axes[n:]:
-        ax.set_visible(False)
+    cells = [_cell_axes(fig, k // ncol, k % ncol, top, bar=k > 0) for k in range(n)]
+    _envelope_panel(cells[0][0], points, speed_limits, wind_alarms)
+    for (ax, cax), crit in zip(cells[1:], criteria, strict=True):
+        _panel(ax, cax, points, crit, speed_limits)
     if title:
-        fig.suptitle(title)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    return path
+        fig.suptitle(title, y=1.0 - 0.5 * top / fig.get_figheight(), va="center")
+    return fig
 
 
-def _panel(ax, fig, points, crit: Criterion, speed_limits) -> None:
+_CELL_IN = (4.2, 3.4)
+"""Size of one panel's cell [in]: axes, colour bar and labels."""
+_TITLE_IN = 0.35
+"""Height of the title band above the cells [in]."""
+_MARGINS_IN = {"left": 0.72, "right": 1.12, "bottom": 0.55, "top": 0.32, "bar": 0.16,
+               "gap": 0.1}
+"""A cell's margins around its axes [in]: tick labels and axis label on the left and at
+the bottom, the title on top, the colour bar (width "bar", "gap" from the axes) and its
+labels on the right. Fixed, so the figure is drawn once (a layout engine measured every
+text and drew it twice: 2 of a sweep report's 3 s)."""
+
+
+def _cell_axes(fig, row: int, col: int, top_in: float, bar: bool = True):
+    """The axes of cell (row, col) and its colour bar's (None: `bar` False), placed in
+    figure coordinates."""
+    w_fig, h_fig = fig.get_figwidth(), fig.get_figheight()
+    m = _MARGINS_IN
+    x0 = col * _CELL_IN[0] + m["left"]
+    y0 = h_fig - top_in - (row + 1) * _CELL_IN[1] + m["bottom"]
+    w = _CELL_IN[0] - m["left"] - m["right"]
+    h = _CELL_IN[1] - m["bottom"] - m["top"]
+    ax = fig.add_axes((x0 / w_fig, y0 / h_fig, w / w_fig, h / h_fig))
+    if not bar:
+        return ax, None
+    cax = fig.add_axes(((x0 + w + m["gap"]) / w_fig, y0 / h_fig, m["bar"] / w_fig,
+                        h / h_fig))
+    return ax, cax
+
+
+def _panel(ax, cax, points, crit: Criterion, speed_limits) -> None:
     v, u, m = margin_grid(points, crit.name)
     finite = m[np.isfinite(m)]
     span = float(np.abs(finite).max()) if finite.size and np.abs(finite).max() > 0 else 1.0
     mesh = ax.pcolormesh(v, u, np.ma.masked_invalid(m), shading="nearest", cmap="RdYlGn",
                          vmin=-span, vmax=span)
-    fig.colorbar(mesh, ax=ax, label=f"margin [{crit.unit}]")
+    ax.figure.colorbar(mesh, cax=cax, label=f"margin [{crit.unit}]")
     if v.size >= 2 and u.size >= 2 and finite.size and finite.min() < 0 < finite.max():
         ax.contour(v, u, np.ma.masked_invalid(m), levels=[0.0], colors="k", linewidths=1.5)
     for p in points:

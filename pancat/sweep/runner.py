@@ -211,6 +211,10 @@ def _compute(spec: SweepSpec, out: Path, pending: list[SweepCase], records: dict
             bar.set_postfix(failed=failed[0])
 
     run_dirs = [str(out / RUNS_DIR / c.case_id) if keep_runs else None for c in pending]
+    if pending:
+        from pancat.sweep.plots import import_meanwhile
+
+        import_meanwhile()  # the envelope's matplotlib, while the workers compute
     key = f"pancat-sweep-{spec.sha256[:8]}-{uuid.uuid4().hex[:6]}"
     try:
         with dask_client(scheduler, n_workers, timeout_s, security) as client:
