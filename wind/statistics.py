@@ -14,7 +14,6 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from scipy.signal import welch
 
 if TYPE_CHECKING:
     from wind.field import WindField
@@ -35,6 +34,8 @@ def welch_psd(series: np.ndarray, time_step_s: float, segment_s: float
     x = np.asarray(series, dtype=float)
     x = x[:, None] if x.ndim == 1 else x
     nperseg = min(int(round(segment_s / time_step_s)), x.shape[0])
+    from scipy.signal import welch  # here: importing scipy.signal takes about a second
+
     f, p = welch(x, fs=1.0 / time_step_s, nperseg=nperseg, axis=0, detrend="constant")
     return f, p.mean(axis=1)
 
@@ -80,7 +81,7 @@ def root_coherence(a: np.ndarray, b: np.ndarray, time_step_s: float, segment_s: 
     Returns:
         (f [Hz], root coherence [-]).
     """
-    from scipy.signal import csd
+    from scipy.signal import csd, welch
 
     a2 = a[:, None] if a.ndim == 1 else a
     b2 = b[:, None] if b.ndim == 1 else b

@@ -9,8 +9,9 @@ Filter convention (the one EN 50318 validation results are quoted with, "4th-ord
 Butterworth at 20 Hz, zero-phase"): a digital Butterworth low-pass of order N (default 4)
 with cut-off fc (default 20 Hz) is designed (`scipy.signal.butter`, bilinear transform with
 pre-warping, second-order sections) and applied forward and backward
-(`scipy.signal.sosfiltfilt`). The result has zero phase and the magnitude response of the
-N-th order filter squared,
+(`scipy.signal.sosfiltfilt`); on the compiled path the same design and application by
+`pancat.results.butterworth` (equal to roundoff, without scipy.signal's import). The
+result has zero phase and the magnitude response of the N-th order filter squared,
 
     |H(f)|² = 1 / (1 + (tan(π f / fs) / tan(π fc / fs))^(2N)),
 
@@ -31,9 +32,10 @@ import math
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
-from scipy import signal
 
 from pancat.errors import InputError
+from pancat.kernels import kernel_path
+from pancat.results import butterworth
 from pancat.strict import checks, positive
 
 EN50318_CUTOFF_HZ = 20.0
@@ -103,8 +105,13 @@ def low_pass(force_N: np.ndarray, fs_hz: float, spec: FilterSpec = FilterSpec())
     """
     if spec.cutoff_hz >= fs_hz / 2:
         raise ValueError(f"cut-off {spec.cutoff_hz} Hz must be below Nyquist {fs_hz / 2} Hz")
-    sos = signal.butter(spec.order, spec.cutoff_hz, btype="low", fs=fs_hz, output="sos")
     x = np.asarray(force_N, float)
+    if kernel_path("auto") == "kernel":  # SciPy's filter, without importing scipy.signal
+        sos = butterworth.lowpass_sos(spec.order, spec.cutoff_hz, fs_hz)
+        return butterworth.zero_phase(sos, x) if spec.zero_phase else butterworth.causal(sos, x)
+    from scipy import signal  # the reference path
+
+    sos = signal.butter(spec.order, spec.cutoff_hz, btype="low", fs=fs_hz, output="sos")
     return signal.sosfiltfilt(sos, x) if spec.zero_phase else signal.sosfilt(sos, x)
 
 
