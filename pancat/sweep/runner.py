@@ -211,16 +211,17 @@ def _compute(spec: SweepSpec, out: Path, pending: list[SweepCase], records: dict
             bar.set_postfix(failed=failed[0])
 
     run_dirs = [str(out / RUNS_DIR / c.case_id) if keep_runs else None for c in pending]
-    if pending:
-        from pancat.sweep.plots import import_meanwhile
-
-        import_meanwhile()  # the envelope's matplotlib, while the workers compute
     key = f"pancat-sweep-{spec.sha256[:8]}-{uuid.uuid4().hex[:6]}"
     try:
         with dask_client(scheduler, n_workers, timeout_s, security) as client:
             link = getattr(client, "pancat_dashboard", None)
             if progress and link is not None:
                 print(f"pancat: Dask dashboard at {link}", file=sys.stderr, flush=True)
+            if pending:  # the envelope's matplotlib while the workers compute (not while
+                # the cluster starts: the client's scheduler would share the GIL with it)
+                from pancat.sweep.plots import import_meanwhile
+
+                import_meanwhile()
             run_cases(client, pending, runner, run_dirs, on_record, key, groups, group_runner)
             _retry_killed_alone(client, pending, run_dirs, records, runner, on_record, key)
     finally:
