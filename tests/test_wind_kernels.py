@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import wind.field
 from wind import _kernels
 from wind.field import correlated_amplitudes, generate_field
 from wind.moving_point import moving_point_series
@@ -70,6 +71,14 @@ def test_field_amplitudes_kernel_equals_reference(monkeypatch):
     ker = correlated_amplitudes(x, rate, np.random.default_rng(5))
     assert np.max(np.abs(ker - ref)) <= 4e-15
     assert np.max(np.abs(np.abs(ker[0]) - 1.0)) <= 4e-16
+    for block in (997, 4096, ker.size + 1):  # drawn and turned in blocks: the same bits
+        monkeypatch.setattr(wind.field, "PHASOR_BLOCK", block)
+        rng = np.random.default_rng(5)
+        assert np.array_equal(correlated_amplitudes(x, rate, rng), ker)
+        # and the generator stands where the phases end, as if NumPy had drawn them
+        ahead = np.random.default_rng(5)
+        ahead.random(ker.size)
+        assert rng.random() == ahead.random()
 
 
 @pytest.mark.skipif(np.finfo(np.longdouble).precision < 18,

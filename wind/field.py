@@ -126,6 +126,12 @@ def component_spectrum(params: WindParams, component: str, n_fft: int) -> Compon
                              sigma)
 
 
+PHASOR_BLOCK = 1 << 16
+"""Random phases drawn and turned into phasors per block on the compiled path (a buffer
+that stays in cache instead of a second array of the field's size: the same draws, in
+the same order)."""
+
+
 def correlated_amplitudes(x_m: np.ndarray, decay_per_m: np.ndarray,
                           rng: np.random.Generator) -> np.ndarray:
     """Unit-variance complex amplitudes with Davenport coherence between sections.
@@ -140,12 +146,15 @@ def correlated_amplitudes(x_m: np.ndarray, decay_per_m: np.ndarray,
     """
     compiled = _kernels.use_kernels()
     z = np.empty((x_m.size, decay_per_m.size), dtype=complex)  # exp(i 2 pi turns)
-    if compiled:  # NumPy's draws in lanes (wind._pcg64), polynomial phasors
+    if compiled:  # NumPy's draws in lanes (wind._pcg64), polynomial phasors, in blocks
         from wind._pcg64 import pcg64_random
 
-        turns = np.empty(z.shape)
-        pcg64_random(rng, turns.reshape(-1))
-        _kernels.unit_phasors(turns.reshape(-1), z.reshape(-1).view(float))
+        flat = z.reshape(-1).view(float)  # (re, im) pairs
+        turns = np.empty(min(z.size, PHASOR_BLOCK))
+        for lo in range(0, z.size, PHASOR_BLOCK):
+            hi = min(z.size, lo + PHASOR_BLOCK)
+            pcg64_random(rng, turns[: hi - lo])  # the stream continues from block to block
+            _kernels.unit_phasors(turns[: hi - lo], flat[2 * lo : 2 * hi])
     else:  # written by parts
         turns = rng.random(z.shape)
         turns *= 2.0 * np.pi
