@@ -130,13 +130,13 @@ DRIVER = textwrap.dedent('''
     # the set-up once more in the same process: imports done and compiled kernels loaded,
     # as for every run after the first in a sweep worker, an ensemble or a notebook
     again = load_scenario(name, overrides)
-    c1 = time.process_time()
+    c1, w1 = time.process_time(), time.perf_counter()
     prep2 = sim.prepare_ensemble([again]) if new else sim.prepare_run(again)
-    setup_warm = time.process_time() - c1
+    setup_warm, setup_warm_wall = time.process_time() - c1, time.perf_counter() - w1
     del prep2
     print(json.dumps({"steps": out.steps, "status": out.status, "cpu_s": cpu, "wall_s": wall,
                       "sim_s": out.simulated_time_s, "setup_cpu_s": setup_cpu,
-                      "setup_warm_cpu_s": setup_warm,
+                      "setup_warm_cpu_s": setup_warm, "setup_warm_wall_s": setup_warm_wall,
                       "setup_wall_s": setup_wall, "parts_s": acc,
                       "path": getattr(loop, "ensemble", None) and
                               loop.ensemble.compute_path}))
@@ -189,7 +189,8 @@ def main(argv=None) -> int:
                 prev = res.get((key, label))
                 if prev is None or r["cpu_s"] < prev["cpu_s"]:
                     res[(key, label)] = r
-                for k in ("setup_cpu_s", "setup_warm_cpu_s"):  # the best of each apart
+                for k in ("setup_cpu_s", "setup_warm_cpu_s", "setup_wall_s",
+                          "setup_warm_wall_s"):  # the best of each apart
                     res[(key, label, k)] = min(r[k], res.get((key, label, k), r[k]))
         for label, tree in trees.items():
             res[(key, label, "parts")] = breakdown(best(tree, name, ov, 1, True,
@@ -208,7 +209,9 @@ def main(argv=None) -> int:
             parts = "  ".join(f"{k} {v:.0f}" for k, v in res[(key, label, "parts")].items())
             print(f"  {label:8s} {per:7.1f} us/step  real-time factor {rtf:5.2f}  "
                   f"set-up {res[(key, label, 'setup_cpu_s')]:.2f} s cold, "
-                  f"{res[(key, label, 'setup_warm_cpu_s')]:.2f} s warm  "
+                  f"{res[(key, label, 'setup_warm_cpu_s')]:.2f} s warm "
+                  f"(wall {res[(key, label, 'setup_wall_s')]:.2f}, "
+                  f"{res[(key, label, 'setup_warm_wall_s')]:.2f})  "
                   f"[{r['status']}, {r['steps']} steps, "
                   f"path {r['path'] or 'reference'}]\n           per step [us]: {parts}")
         ratio = old["cpu_s"] / old["steps"] / (new["cpu_s"] / new["steps"])
@@ -218,10 +221,14 @@ def main(argv=None) -> int:
                  if key == "b" else
                  f", set-up {_ratio(res, key, 'setup_cpu_s')} faster cold, "
                  f"{_ratio(res, key, 'setup_warm_cpu_s')} warm: "
-                 f"{res[(key, 'current', 'setup_warm_cpu_s')]:.2f} s (target <= 0.5 s)"))
-    print("\nset-up: CPU time of `prepare_ensemble` (f8c596e: `prepare_run`) of the case;"
-          " cold = the first run of a process (imports and loading the compiled kernels"
-          " included), warm = the same set-up again in that process")
+                 f"{res[(key, 'current', 'setup_warm_cpu_s')]:.2f} s CPU, "
+                 f"{res[(key, 'current', 'setup_warm_wall_s')]:.2f} s wall "
+                 f"({_ratio(res, key, 'setup_warm_wall_s')}; target <= 0.5 s)"))
+    print("\nset-up: CPU time of `prepare_ensemble` (f8c596e: `prepare_run`) of the case, "
+          "all threads (wall time in brackets: the wind's two components run in two "
+          "threads where two cores are free, `wind.threads`); cold = the first run of a "
+          "process (imports and loading the compiled kernels included), warm = the same "
+          "set-up again in that process")
     return 0
 
 
