@@ -15,7 +15,8 @@ evaluated at every section by an inverse real FFT over the synthesis period
 length, sets the resolution; the run uses the first `duration_s` of the period.
 
 Determinism: the phases come from numpy's PCG64 seeded by SeedSequence(seed,
-spawn_key=(0,)) for u and (1,) for w; same seed -> bit-identical field.
+spawn_key=(0,)) for u and (1,) for w; same seed -> bit-identical field, whether the two
+components are made one after the other or side by side (`wind.threads`).
 """
 
 from __future__ import annotations

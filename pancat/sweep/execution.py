@@ -38,7 +38,6 @@ ONE_THREAD_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_
 """Environment of local workers: one BLAS thread each (parallel across cases)."""
 
 
-
 def worker_environment(n_workers: int) -> dict[str, str]:
     """Environment of `n_workers` local workers: one BLAS thread each (`ONE_THREAD_ENV`)
     and the cores per worker as the wind set-up's threads (`wind.threads`; a value the
