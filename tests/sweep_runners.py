@@ -61,3 +61,11 @@ class CrashOn:
 
             os._exit(3)  # as a segfault would: no exception, the process is gone
         return self.inner(case, out_dir)
+
+
+def threads_runner(case, out_dir):
+    """`synthetic_runner`'s summary plus the worker's ``PANCAT_THREADS`` (the wind
+    set-up's threads its cluster gave it, `pancat.sweep.execution.worker_environment`)."""
+    import os
+
+    return {**synthetic_runner(case, out_dir), "pancat_threads": os.environ.get("PANCAT_THREADS")}

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import os
 import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -87,3 +90,42 @@ def test_sweep_workers_share_the_cores(monkeypatch):
     assert worker_environment(4 * cores)[wt.THREADS_ENV] == "1"
     monkeypatch.setenv(wt.THREADS_ENV, "1")  # the user's choice is kept
     assert worker_environment(1)[wt.THREADS_ENV] == "1"
+
+
+def test_a_local_sweeps_workers_run_with_their_share_of_the_cores(tmp_path, monkeypatch):
+    from pancat.resources import scenarios_dir
+    from pancat.sweep import run_sweep
+    from tests.sweep_runners import threads_runner
+
+    monkeypatch.delenv(wt.THREADS_ENV, raising=False)
+    res = run_sweep(scenarios_dir() / "sweeps" / "two_span_demo.toml", tmp_path / "out",
+                    n_workers=2, progress=False, runner=threads_runner)
+    seen = {r["summary"]["pancat_threads"] for r in res.records.values()}
+    assert seen == {str(max(1, wt.available_cores() // 2))}
+    assert wt.THREADS_ENV not in os.environ  # the client's own is untouched
+
+
+def test_a_kernel_called_first_by_two_threads_is_compiled_once(monkeypatch):
+    """The components' threads may call a wind kernel for the first time together: one
+    compiles (or loads) it, the other waits for it and runs the same code."""
+    from wind import _kernels
+
+    if not _kernels.NUMBA_AVAILABLE:
+        pytest.skip("numba not available")
+    kernel = _kernels._Kernel(lambda a: a + 1)
+    made, started = [], threading.Barrier(2)
+
+    def slow_compile():
+        made.append(threading.current_thread().name)
+        time.sleep(0.2)  # both threads are in __call__ by now
+        return kernel.py_func
+
+    monkeypatch.setattr(kernel, "_compile", slow_compile)
+
+    def call(k):
+        started.wait()
+        return kernel(k)
+
+    with ThreadPoolExecutor(2) as pool:
+        assert list(pool.map(call, (1, 2))) == [2, 3]
+    assert len(made) == 1
