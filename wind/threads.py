@@ -60,8 +60,9 @@ def component_threads() -> int:
 def map_components(fn: Callable[[T], R], items: Sequence[T]) -> list[R]:
     """[fn(item) for item in items], the items in threads of their own when
     `component_threads` allows (results in order; the first exception is raised)."""
-    if len(items) < 2 or component_threads() < 2:
+    threads = min(len(items), component_threads())
+    if threads < 2:
         return [fn(item) for item in items]
-    with ThreadPoolExecutor(max_workers=min(len(items), component_threads()),
+    with ThreadPoolExecutor(max_workers=threads,
                             thread_name_prefix="wind-component") as pool:
         return list(pool.map(fn, items))

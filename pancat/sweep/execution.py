@@ -42,9 +42,9 @@ def worker_environment(n_workers: int) -> dict[str, str]:
     """Environment of `n_workers` local workers: one BLAS thread each (`ONE_THREAD_ENV`)
     and the cores per worker as the wind set-up's threads (`wind.threads`; a value the
     user set is kept)."""
-    from wind.threads import THREADS_ENV, available_cores
+    from wind.threads import THREADS_ENV
 
-    per_worker = max(1, available_cores() // max(1, n_workers))
+    per_worker = max(1, default_n_workers() // max(1, n_workers))
     return {**ONE_THREAD_ENV, THREADS_ENV: os.environ.get(THREADS_ENV) or str(per_worker)}
 
 
@@ -53,11 +53,10 @@ SCHEDULER_TIMEOUT_S = 10.0
 
 
 def default_n_workers() -> int:
-    """Usable cores of this process (affinity-aware), at least 1."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # not on Linux
-        return max(1, os.cpu_count() or 1)
+    """Usable cores of this process (affinity-aware, `wind.threads.available_cores`)."""
+    from wind.threads import available_cores
+
+    return available_cores()
 
 
 SCHEDULER_ENV = "DASK_SCHEDULER_ADDRESS"
